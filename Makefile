@@ -1,0 +1,40 @@
+# hertzshock: set-up and the README's commands.
+# `make demo` and `make test` each do the whole set-up on a fresh machine, then run.
+# Set-up is skipped when already done (the stamp file records it).
+
+PYTHON  ?= python3
+VENV    := .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+OUT     ?= out
+
+.PHONY: setup demo test test-all bench lint clean browser
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml
+	@command -v gfortran >/dev/null 2>&1 || { \
+	  echo "installing gfortran (clawpack builds from source)"; \
+	  apt-get update -qq && apt-get install -y -qq gfortran; }
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip setuptools wheel
+	$(BIN)/python -m pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/python -m lattice.demo --out $(OUT)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -n 2 -q
+
+test-all: $(STAMP)
+	$(BIN)/python -m pytest -n 2 -q -m ''
+
+bench: $(STAMP)
+	$(BIN)/python -m lattice.bench
+
+lint: $(STAMP)
+	$(BIN)/ruff check lattice continuum compare tests
+
+clean:
+	rm -rf $(VENV) $(OUT) *.egg-info .pytest_cache

@@ -1,0 +1,55 @@
+"""Typed runtime failures of the continuum solvers.
+
+Bad *input* raises :class:`ValueError` or :class:`TypeError` at the boundary; the
+exceptions here are for computations that were asked something they cannot deliver
+(characteristics past breaking, non-finite values, a violated CFL bound, a run that
+stopped before its end time). All derive from :class:`ContinuumError`, so a caller
+(the CLI, a study) can catch the family in one clause.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "BreakingError",
+    "CFLError",
+    "ContinuumError",
+    "IncompleteRunError",
+    "NonFiniteError",
+]
+
+
+class ContinuumError(RuntimeError):
+    """Base class of every runtime failure raised by :mod:`continuum`."""
+
+
+class BreakingError(ContinuumError):
+    """The method-of-characteristics solution was asked for past the breaking time.
+
+    Parameters
+    ----------
+    message : str
+        What was asked and what to do instead.
+    shock_time : float
+        The breaking time ``T_s`` (continuum units) that was exceeded.
+
+    Attributes
+    ----------
+    shock_time : float
+        The breaking time ``T_s`` (continuum units).
+    """
+
+    def __init__(self, message: str, *, shock_time: float) -> None:
+        super().__init__(message)
+        self.shock_time = float(shock_time)
+
+
+class NonFiniteError(ContinuumError):
+    """A computed field contains NaN or infinite values."""
+
+
+class CFLError(ContinuumError):
+    """A time step violates the Courant-Friedrichs-Lewy bound of the scheme."""
+
+
+class IncompleteRunError(ContinuumError):
+    """A time integration stopped before reaching its requested end time."""

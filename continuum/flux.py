@@ -1,0 +1,172 @@
+"""The flux of the generalized inviscid Burgers equation (the quasi-continuum).
+
+The right (``direction=+1``) and left (``direction=-1``) moving reductions of the
+quasi-continuum of a generalized Hertzian chain are the scalar conservation law
+
+.. math::
+
+    Y_T + \\partial_X f(Y) = 0, \\qquad
+    f(Y) = \\mathrm{direction}\\;\\alpha\\,[\\delta_0 + Y]_+^{c}, \\qquad
+    c = \\frac{p+1}{2}, \\quad \\alpha = \\frac{2\\sqrt{p}}{p+1}.
+
+Everything in :class:`Flux` is about the *signed* flux ``f`` above, so the PDE always
+reads ``Y_T + f(Y)_X = 0`` and ``df`` is the signed characteristic speed; the unsigned
+speed magnitude is :meth:`Flux.phi`, the paper's
+:math:`\\phi(Y) = \\sqrt{p}\\,(\\delta_0 + Y)^{(p-1)/2}`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import finite, in_set, nonnegative, positive
+
+__all__ = ["Flux"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Flux:
+    """Signed flux of the one-way quasi-continuum of a Hertzian chain.
+
+    .. math::
+
+        f(Y) = d\\,\\alpha\\,[\\delta_0 + Y]_+^{c},\\quad
+        f'(Y) = d\\,\\phi(Y),\\quad
+        \\phi(Y) = \\sqrt{p}\\,[\\delta_0 + Y]_+^{(p-1)/2},\\quad
+        f''(Y) = d\\,\\sqrt{p}\\,\\frac{p-1}{2}\\,[\\delta_0 + Y]_+^{(p-3)/2},
+
+    with ``d = direction``. A base ``delta0 + Y < 0`` has no meaning (the beads have
+    separated): the clipped flux is constant there, so ``df`` and ``d2f`` are 0 for
+    ``delta0 + Y < 0``; at ``delta0 + Y = 0`` they take their limit from above
+    (``0``, ``1`` or ``inf`` for ``df`` when ``p > 1``, ``= 1``, ``< 1``).
+
+    Parameters
+    ----------
+    p : float
+        Contact-law exponent, ``0 < p < inf`` (``p > 1`` strain hardening, Hertz 3/2).
+    delta0 : float
+        Precompression, ``0 <= delta0 < inf`` (``0`` is the sonic vacuum).
+    direction : {+1, -1}
+        ``+1`` for the right-moving reduction, ``-1`` for the left-moving one.
+    """
+
+    p: float
+    delta0: float
+    direction: int = 1
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "p", positive("p", self.p))
+        object.__setattr__(self, "delta0", nonnegative("delta0", self.delta0))
+        object.__setattr__(self, "direction", int(in_set("direction", self.direction, (1, -1))))
+
+    # -- constants -------------------------------------------------------------------
+    @property
+    def c(self) -> float:
+        """Flux exponent ``c = (p + 1) / 2``."""
+        return 0.5 * (self.p + 1.0)
+
+    @property
+    def alpha(self) -> float:
+        """Flux prefactor ``alpha = 2 sqrt(p) / (p + 1)``."""
+        return 2.0 * math.sqrt(self.p) / (self.p + 1.0)
+
+    @property
+    def convexity(self) -> str:
+        """``"convex"``, ``"concave"`` or ``"linear"``: the shape of the *signed* flux.
+
+        The sign of ``direction * (p - 1)``: a right-moving Hertz chain (p = 3/2) is
+        convex, a right-moving strain-softening chain (p < 1) concave.
+        """
+        s = self.direction * (self.p - 1.0)
+        return "convex" if s > 0 else "concave" if s < 0 else "linear"
+
+    # -- evaluations -----------------------------------------------------------------
+    def base(self, y: np.ndarray | float) -> np.ndarray:
+        """The clipped base ``[delta0 + y]_+``, same shape as ``y``."""
+        return np.maximum(self.delta0 + np.asarray(y, dtype=float), 0.0)
+
+    def f(self, y: np.ndarray | float) -> np.ndarray:
+        """Signed flux ``direction * alpha * [delta0 + y]_+^c``, same shape as ``y``."""
+        return self.direction * self.alpha * np.power(self.base(y), self.c)
+
+    def phi(self, y: np.ndarray | float) -> np.ndarray:
+        """Unsigned characteristic speed ``sqrt(p) [delta0 + y]_+^((p-1)/2)`` (0 where clipped)."""
+        y = np.asarray(y, dtype=float)
+        raw = self.delta0 + y
+        with np.errstate(divide="ignore"):
+            out = math.sqrt(self.p) * np.power(np.maximum(raw, 0.0), 0.5 * (self.p - 1.0))
+        return np.where(raw < 0.0, 0.0, out)
+
+    def df(self, y: np.ndarray | float) -> np.ndarray:
+        """Signed characteristic speed ``f'(y) = direction * phi(y)``, same shape as ``y``."""
+        return self.direction * self.phi(y)
+
+    def d2f(self, y: np.ndarray | float) -> np.ndarray:
+        """Second derivative ``f''(y) = direction sqrt(p) (p-1)/2 [delta0+y]_+^((p-3)/2)``.
+
+        0 where clipped and for ``p = 1``; ``+-inf`` at ``delta0 + y = 0`` when ``p < 3``.
+        """
+        y = np.asarray(y, dtype=float)
+        if self.p == 1.0:
+            return np.zeros_like(y)
+        raw = self.delta0 + y
+        k = self.direction * math.sqrt(self.p) * 0.5 * (self.p - 1.0)
+        with np.errstate(divide="ignore"):
+            out = k * np.power(np.maximum(raw, 0.0), 0.5 * (self.p - 3.0))
+        return np.where(raw < 0.0, 0.0, out)
+
+    def inverse_df(self, s: np.ndarray | float) -> np.ndarray:
+        """The state whose signed characteristic speed is ``s``: ``df(inverse_df(s)) = s``.
+
+        .. math::
+
+            Y = \\left(\\frac{d\\,s}{\\sqrt{p}}\\right)^{2/(p-1)} - \\delta_0 .
+
+        Parameters
+        ----------
+        s : array_like
+            Signed speeds with ``direction * s >= 0`` (``df`` never has the other sign).
+
+        Returns
+        -------
+        ndarray, same shape as ``s``
+            States ``Y >= -delta0``; ``s = 0`` gives ``-delta0`` (p > 1) or ``inf`` (p < 1).
+
+        Raises
+        ------
+        ValueError
+            For ``p = 1`` (the speed is constant, there is no inverse) or a speed of the
+            wrong sign.
+        """
+        if self.p == 1.0:
+            raise ValueError("`p` = 1.0 has a constant speed `df`, which has no inverse; allowed: p != 1")
+        s = np.asarray(s, dtype=float)
+        m = self.direction * s
+        if np.any(m < 0.0) or np.any(np.isnan(m)):
+            bad = s[(m < 0.0) | np.isnan(m)].ravel()[0]
+            sign = ">= 0" if self.direction > 0 else "<= 0"
+            raise ValueError(
+                f"`s` must have the sign of `direction` = {self.direction} (s {sign}), got {bad!r}"
+            )
+        with np.errstate(divide="ignore", over="ignore"):
+            return np.power(m / math.sqrt(self.p), 2.0 / (self.p - 1.0)) - self.delta0
+
+    def speed_range(self, lo: float, hi: float) -> tuple[float, float]:
+        """Smallest and largest signed speed ``df`` over states in ``[lo, hi]``.
+
+        ``df`` is monotone, so these are the speeds of the two end states, sorted.
+        """
+        a, b = float(self.df(lo)), float(self.df(hi))
+        return (min(a, b), max(a, b))
+
+    def rankine_hugoniot(self, left: np.ndarray | float, right: np.ndarray | float) -> np.ndarray:
+        """Shock speed ``(f(l) - f(r)) / (l - r)``; ``df(l)`` where ``l == r``."""
+        left = np.asarray(left, dtype=float)
+        right = np.asarray(right, dtype=float)
+        jump = left - right
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sigma = (self.f(left) - self.f(right)) / jump
+        return np.where(jump == 0.0, self.df(left), sigma)

@@ -1,0 +1,61 @@
+"""Boundary checks shared by the lattice modules: one message format for every rule.
+
+Every rule raises ``ValueError`` naming the parameter in backticks, the value and the
+allowed range, so that a user reading one line knows what to change.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def finite(name: str, value: float) -> float:
+    """Return ``value`` as a float; raise if it is not a finite real number."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"`{name}` must be a real number, got {value!r}") from None
+    if not math.isfinite(x):
+        raise ValueError(f"`{name}` = {value!r} is not finite; allowed: a finite real number")
+    return x
+
+
+def positive(name: str, value: float) -> float:
+    """A finite number > 0."""
+    x = finite(name, value)
+    if x <= 0:
+        raise ValueError(f"`{name}` = {value!r} is out of range; allowed: {name} > 0")
+    return x
+
+
+def nonnegative(name: str, value: float) -> float:
+    """A finite number >= 0."""
+    x = finite(name, value)
+    if x < 0:
+        raise ValueError(f"`{name}` = {value!r} is out of range; allowed: {name} >= 0")
+    return x
+
+
+def array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
+    """A finite float array of exactly ``shape`` (a fresh copy)."""
+    a = np.array(value, dtype=float)
+    if a.shape != shape:
+        raise ValueError(f"`{name}` has shape {a.shape}; expected {shape}")
+    if not np.all(np.isfinite(a)):
+        bad = int(np.flatnonzero(~np.isfinite(a.ravel()))[0])
+        raise ValueError(f"`{name}` has a non-finite entry at index {bad}; allowed: finite values")
+    return a
+
+
+def choice(name: str, value: str, allowed) -> str:
+    """One of ``allowed``; the error suggests the closest name."""
+    allowed = list(allowed)
+    if value in allowed:
+        return value
+    import difflib
+
+    close = difflib.get_close_matches(str(value), allowed, n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    raise ValueError(f"`{name}` = {value!r} is unknown; allowed: {', '.join(allowed)}{hint}")

@@ -1,0 +1,42 @@
+"""Typed failures of a lattice run.
+
+Bad *input* raises ``ValueError``/``TypeError`` at the boundary (see ``_validate``);
+the exceptions here are for a run that was set up correctly but did not succeed.
+A run never returns non-finite data or stops short of its last requested time
+as if it were a success.
+"""
+
+from __future__ import annotations
+
+__all__ = ["IncompleteRunError", "LatticeError", "NonFiniteError"]
+
+
+class LatticeError(RuntimeError):
+    """Base class of every runtime failure raised by :mod:`lattice`."""
+
+
+class NonFiniteError(LatticeError):
+    """The state became non-finite (NaN or inf) during a run.
+
+    Attributes
+    ----------
+    step : int
+        Index of the first time step after which a non-finite value was seen.
+    time : float
+        Lattice time at that step.
+    site : int
+        Index of the first bead with a non-finite displacement or velocity.
+    """
+
+    def __init__(self, step: int, time: float, site: int, hint: str = ""):
+        self.step, self.time, self.site = int(step), float(time), int(site)
+        msg = (
+            f"non-finite state at step {self.step} (t = {self.time:.6g}), bead {self.site}"
+        )
+        if hint:
+            msg += f"; {hint}"
+        super().__init__(msg)
+
+
+class IncompleteRunError(LatticeError):
+    """A run ended before its last requested time without being asked to stop."""

@@ -1,0 +1,273 @@
+r"""Time integrators of the chain: a registry of small frozen method objects.
+
+Every fixed-step method is a kick-drift composition, i.e. *data*: drift
+coefficients ``a`` and kick coefficients ``b`` with
+
+.. math::
+
+    e^{h b_0 B}\, e^{h a_0 A}\, e^{h b_1 B} \cdots e^{h a_{m-1} A}\, e^{h b_m B},
+    \qquad \sum a_i = \sum b_i = 1,
+
+where ``A`` drifts the displacements and ``B`` kicks the velocities.  One shared loop
+(``_kernels.advance``) runs them all; the last kick's forces are reused by the next
+step (first same as last), so a step costs ``m`` force evaluations.
+
+A new method implements, numbered (as in scipy's ``integrate._ivp``):
+
+1. class attributes ``name``, ``order``, ``symplectic``;
+2. either the tables ``a`` and ``b`` (a :class:`Composition`) or ``advance``;
+3. options as dataclass fields (``dt`` for fixed-step methods).
+
+Fixed-step methods land exactly on every requested time: the interval to the next
+time is split into ``ceil(interval / dt)`` equal steps.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from . import _kernels as K
+from . import _validate as check
+
+__all__ = [
+    "INTEGRATORS",
+    "Auto",
+    "BlanesMoan4",
+    "Composition",
+    "DOP853",
+    "Integrator",
+    "Verlet",
+    "Yoshida4",
+    "Yoshida6",
+    "get_integrator",
+]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Integrator:
+    """Base class; see the module docstring for what a method implements."""
+
+    name = "integrator"
+    order = 0
+    symplectic = False
+    fixed_step = False
+
+    def describe(self) -> dict:
+        opts = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        return {"name": self.name, "order": self.order, **opts}
+
+
+def _from_verlet_weights(w):
+    """(a, b) of the composition of velocity-Verlet steps with weights ``w``."""
+    w = np.asarray(w, dtype=float)
+    b = np.empty(w.size + 1)
+    b[0], b[-1] = w[0] / 2, w[-1] / 2
+    b[1:-1] = (w[:-1] + w[1:]) / 2
+    return tuple(w), tuple(b)
+
+
+@cache
+def _stability_limit(a: tuple, b: tuple) -> float:
+    r"""Largest :math:`h\omega` for which the method is stable on :math:`\ddot q = -\omega^2 q`.
+
+    The one-step map of the oscillator is a 2x2 matrix of determinant 1; it is stable
+    while :math:`|\operatorname{tr} M| < 2`.
+    """
+
+    def trace(theta):
+        m = np.eye(2)
+        for i, bi in enumerate(b):
+            m = np.array([[1.0, 0.0], [-bi * theta, 1.0]]) @ m
+            if i < len(a):
+                m = np.array([[1.0, a[i] * theta], [0.0, 1.0]]) @ m
+        return abs(np.trace(m))
+
+    grid = np.arange(1e-3, 8.0, 1e-3)
+    bad = next((t for t in grid if trace(t) >= 2.0), None)
+    if bad is None:
+        return 8.0
+    lo, hi = bad - 1e-3, bad
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if trace(mid) < 2.0 else (lo, mid)
+    return lo
+
+
+@dataclass(frozen=True, kw_only=True)
+class Composition(Integrator):
+    """A fixed-step kick-drift composition; subclasses set the tables ``a``, ``b``.
+
+    Parameters
+    ----------
+    dt : float, optional
+        Time step; ``None`` picks :meth:`default_dt` for the state.
+    """
+
+    dt: float | None = None
+    fixed_step = True
+    symplectic = True
+    a: tuple = ()
+    b: tuple = ()
+    #: Default step as a fraction of the stability limit (set by measurement, see bench).
+    safety = 0.25
+
+    def __post_init__(self):
+        if self.dt is not None:
+            object.__setattr__(self, "dt", check.positive("dt", self.dt))
+
+    @property
+    def stages(self) -> int:
+        """Force evaluations per step."""
+        return len(self.a)
+
+    @property
+    def stability(self) -> float:
+        r"""Stability limit of :math:`h\omega_{max}` (2 for Verlet)."""
+        return _stability_limit(tuple(self.a), tuple(self.b))
+
+    def max_dt(self, omega_max: float) -> float:
+        return math.inf if omega_max == 0 else self.stability / omega_max
+
+    def default_dt(self, omega_max: float) -> float:
+        return self.safety * self.max_dt(omega_max) if omega_max > 0 else 0.1
+
+    def steps(self, sys, t0: float, h: float, n: int) -> tuple[int, int]:
+        """Take ``n`` steps of size ``h`` from ``t0``; return (steps, force evaluations)."""
+        a = np.asarray(self.a)
+        b = np.asarray(self.b)
+        (sys.python_steps if sys.numpy_power else sys.compiled_steps)(a, b, h, n, t0)
+        return n, n * self.stages
+
+
+@dataclass(frozen=True, kw_only=True)
+class Verlet(Composition):
+    """Velocity Verlet (Stoermer-Verlet), second order, one force evaluation a step."""
+
+    name = "verlet"
+    order = 2
+    a: tuple = (1.0,)
+    b: tuple = (0.5, 0.5)
+
+
+_Y4 = 1.0 / (2.0 - 2.0 ** (1.0 / 3.0))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Yoshida4(Composition):
+    """Yoshida's (Forest-Ruth) 4th-order triple jump of Verlet: 3 evaluations a step."""
+
+    name = "yoshida4"
+    order = 4
+    a: tuple = _from_verlet_weights([_Y4, 1 - 2 * _Y4, _Y4])[0]
+    b: tuple = _from_verlet_weights([_Y4, 1 - 2 * _Y4, _Y4])[1]
+
+
+_BM = dict(
+    b1=0.0829844064174052,
+    a1=0.245298957184271,
+    b2=0.396309801498368,
+    a2=0.604872665711080,
+    b3=-0.0390563049223486,
+)
+_BM_a3 = 0.5 - (_BM["a1"] + _BM["a2"])
+_BM_b4 = 1.0 - 2.0 * (_BM["b1"] + _BM["b2"] + _BM["b3"])
+
+
+@dataclass(frozen=True, kw_only=True)
+class BlanesMoan4(Composition):
+    """Blanes & Moan (2002) optimised 6-stage 4th-order Runge-Kutta-Nystroem
+    splitting (their SRKN_6^b): far smaller error constant than Yoshida4."""
+
+    name = "blanes_moan4"
+    order = 4
+    a: tuple = (_BM["a1"], _BM["a2"], _BM_a3, _BM_a3, _BM["a2"], _BM["a1"])
+    b: tuple = (_BM["b1"], _BM["b2"], _BM["b3"], _BM_b4, _BM["b3"], _BM["b2"], _BM["b1"])
+
+
+_Y6 = (0.784513610477560, 0.235573213359357, -1.17767998417887)
+_Y6_w0 = 1.0 - 2.0 * sum(_Y6)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Yoshida6(Composition):
+    """Yoshida's 6th-order composition of Verlet (his solution A): 7 evaluations."""
+
+    name = "yoshida6"
+    order = 6
+    a: tuple = _from_verlet_weights([*_Y6, _Y6_w0, *_Y6[::-1]])[0]
+    b: tuple = _from_verlet_weights([*_Y6, _Y6_w0, *_Y6[::-1]])[1]
+
+
+@dataclass(frozen=True, kw_only=True)
+class DOP853(Integrator):
+    """scipy's adaptive 8th-order Dormand-Prince (``solve_ivp``): the reference."""
+
+    name = "dop853"
+    order = 8
+    rtol: float = 1e-10
+    atol: float = 1e-13
+
+    def __post_init__(self):
+        for key in ("rtol", "atol"):
+            object.__setattr__(self, key, check.positive(key, getattr(self, key)))
+
+    def advance(self, sys, t0: float, t1: float, dt=None) -> tuple[int, int]:
+        from scipy.integrate import solve_ivp
+
+        from .errors import IncompleteRunError
+
+        if t1 <= t0:
+            return 0, 0
+        n = sys.u.size
+        sol = solve_ivp(
+            sys.rhs, (t0, t1), np.concatenate([sys.u, sys.v]), method="DOP853",
+            rtol=self.rtol, atol=self.atol,
+        )
+        if sol.status != 0 or sol.t[-1] != t1:
+            raise IncompleteRunError(f"dop853 stopped at t = {sol.t[-1]:.6g}: {sol.message}")
+        sys.u[:] = sol.y[:n, -1]
+        sys.v[:] = sol.y[n:, -1]
+        sys.refresh_forces(t1)
+        return sol.t.size - 1, sol.nfev
+
+
+@dataclass(frozen=True, kw_only=True)
+class Auto(Integrator):
+    """Chooses a method for the chain (rule in :meth:`choose`, derived in the bench)."""
+
+    name = "auto"
+    dt: float | None = None
+
+    def choose(self, chain) -> Composition:
+        """Verlet where the force is not smooth (contacts that open, p < 1), where
+        high order buys nothing; Blanes-Moan 4 where it is."""
+        smooth = chain.law.smooth and chain.damping == 0.0
+        cls = BlanesMoan4 if smooth else Verlet
+        return cls(dt=self.dt)
+
+
+#: Registry: name -> integrator class.  CLI choices, docs and tests come from it.
+INTEGRATORS: dict[str, type[Integrator]] = {
+    cls.name: cls for cls in (Verlet, Yoshida4, BlanesMoan4, Yoshida6, DOP853, Auto)
+}
+
+
+def get_integrator(spec, dt=None) -> Integrator:
+    """An integrator from a name, a class or an instance."""
+    if isinstance(spec, Integrator):
+        if dt is not None:
+            raise ValueError("`dt` is given twice: in the integrator and as an argument")
+        return spec
+    if isinstance(spec, type) and issubclass(spec, Integrator):
+        cls = spec
+    else:
+        cls = INTEGRATORS[check.choice("integrator", spec, INTEGRATORS)]
+    if "dt" in cls.__dataclass_fields__:
+        return cls(dt=dt)
+    if dt is not None:
+        raise ValueError(f"`dt` = {dt!r} is not an option of {cls.name!r} (adaptive)")
+    return cls()
