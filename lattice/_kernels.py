@@ -6,10 +6,10 @@ One kernel per algorithm, specialised by its arguments:
   The Hertz law has three exponent modes: ``p = k + 1/2`` (``x**k * sqrt(x)``,
   vectorized by LLVM), integer ``p`` (products) and general ``p``.
 * ``stage`` kicks the velocities with the current forces, drifts the displacements
-  and evaluates the new strains and forces, in two vectorizable loops.
-  With ``base_only`` it stops at the clipped base :math:`[\delta_0 + y]_+` so that
-  numpy's SIMD ``np.power`` (about 4x numba's scalar ``x ** p`` here) finishes
-  the job: that is the general-``p`` path (see ``integrators.py``).
+  and evaluates the new strains and forces, in vectorizable loops.
+  ``base_stage`` stops at the clipped base :math:`[\delta_0 + y]_+` so that numpy's
+  SIMD ``np.power`` (about 4x numba's scalar ``x ** p`` here, see the bench)
+  finishes the job: that is the general-``p`` path (``simulate._System``).
 * ``advance`` runs whole steps of a kick-drift composition in one compiled loop.
 * ``damp`` is the dashpot sub-flow (Heun's method, second order).
 
@@ -119,22 +119,52 @@ def kick(v, f, invm, bh):
 
 
 @_jit
-def stage(u, v, f, y, invm, bh, ah, bc, wl, wr, winding, code, pmode, k, c0, c1, base_only):
-    """Kick by ``bh``, drift by ``ah``, then new strains and forces (or Hertz bases)."""
-    kick(v, f, invm, bh)
-    for i in range(u.size):
-        u[i] += ah * v[i]
-    strains(u, y, bc, wl, wr, winding)
-    if base_only:  # general-p Hertz: f <- [d0 + y]_+, np.power finishes outside
-        for i in range(y.size):
-            x = c1 + y[i]
-            f[i] = x if x > 0.0 else 0.0
-        if bc == FREE:
-            f[0] = 0.0
-            f[y.size - 1] = 0.0
+def kick_drift(u, v, f, invm, bh, ah):
+    """One fused pass: ``v += bh * acc(f)``, then ``u += ah * v``."""
+    n = u.size
+    if invm is None:
+        for i in range(n):
+            v[i] += bh * (f[i] - f[i + 1])
+            u[i] += ah * v[i]
     else:
-        forces(code, pmode, k, c0, c1, y, f, 0, y.size)
-        close_ends(bc, code, f)
+        for i in range(n):
+            v[i] += bh * (f[i] - f[i + 1]) * invm[i]
+            u[i] += ah * v[i]
+
+
+@_jit
+def stage(u, v, f, y, invm, bh, ah, bc, wl, wr, winding, code, pmode, k, c0, c1):
+    """Kick by ``bh``, drift by ``ah``, then the new strains and forces."""
+    kick_drift(u, v, f, invm, bh, ah)
+    strains(u, y, bc, wl, wr, winding)
+    forces(code, pmode, k, c0, c1, y, f, 0, y.size)
+    close_ends(bc, code, f)
+
+
+@_jit
+def base_stage(u, v, f, invm, prm, bc):
+    """The general-p Hertz stage: kick, drift, then ``f <- [d0 + y]_+`` (the base);
+    ``np.power(f, p, out=f)`` finishes the forces outside.  ``prm`` packs
+    ``(bh, ah, wall_left, wall_right, winding, d0)``: few arguments keep the
+    per-call dispatch cost (microseconds) small beside the work."""
+    bh, ah, wl, wr, winding, d0 = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5]
+    kick_drift(u, v, f, invm, bh, ah)
+    n = u.size
+    for i in range(1, n):
+        x = d0 + u[i - 1] - u[i]
+        f[i] = x if x > 0.0 else 0.0
+    if bc == FIXED:
+        x = d0 + wl - u[0]
+        f[0] = x if x > 0.0 else 0.0
+        x = d0 + u[n - 1] - wr
+        f[n] = x if x > 0.0 else 0.0
+    elif bc == FREE:
+        f[0] = 0.0
+        f[n] = 0.0
+    else:
+        x = d0 + winding + u[n - 1] - u[0]
+        f[0] = x if x > 0.0 else 0.0
+        f[n] = f[0]
 
 
 @_jit
@@ -189,7 +219,7 @@ def advance(u, v, f, y, invm, a, b, h, nsteps, t0, bc, wl0, vp, wr, winding,
         for i in range(m):
             tau += a[i] * h
             stage(u, v, f, y, invm, b[i] * h, a[i] * h, bc, wl0 + vp * tau, wr, winding,
-                  code, pmode, k, c0, c1, False)
+                  code, pmode, k, c0, c1)
         kick(v, f, invm, b[m] * h)
         if gamma > 0.0:
             damp(v, f, invm, 0.5 * gamma * h, bc, vp, clip)

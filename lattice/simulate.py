@@ -140,21 +140,20 @@ class _System:
 
     def python_steps(self, a, b, h, n, t0):
         """General-p Hertz: compiled stages, numpy's SIMD power between them."""
-        u, v, f, y, invm, bc = self.u, self.v, self.f, self.y, self.invm, self.bc
-        wl0, vp, wr, W, p, d0 = self.wl0, self.vp, self.wr, self.winding, self.c0, self.c1
-        code, gamma, power, stage = self.code, self.gamma, np.power, K.stage
-        m = a.size
-        ah, bh = a * h, b * h
+        u, v, f, invm, bc = self.u, self.v, self.f, self.invm, self.bc
+        wl0, vp, p, gamma = self.wl0, self.vp, self.c0, self.gamma
+        power, stage, m = np.power, K.base_stage, a.size
         c = np.cumsum(a) * h
+        prm = np.array([0.0, 0.0, wl0, self.wr, self.winding, self.c1])
         for s in range(n):
             t = t0 + s * h
             if gamma > 0.0:
                 K.damp(v, f, invm, 0.5 * gamma * h, bc, vp, True)
             for i in range(m):
-                stage(u, v, f, y, invm, bh[i], ah[i], bc, wl0 + vp * (t + c[i]), wr, W,
-                      code, 0, 0, p, d0, True)
+                prm[0], prm[1], prm[2] = b[i] * h, a[i] * h, wl0 + vp * (t + c[i])
+                stage(u, v, f, invm, prm, bc)
                 power(f, p, out=f)
-            K.kick(v, f, invm, bh[m])
+            K.kick(v, f, invm, b[m] * h)
             if gamma > 0.0:
                 K.damp(v, f, invm, 0.5 * gamma * h, bc, vp, True)
 
