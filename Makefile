@@ -22,7 +22,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/python -m lattice.demo --out $(OUT)
+	$(BIN)/python -m compare.demo --out $(OUT)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 -q
@@ -31,7 +31,9 @@ test-all: $(STAMP)
 	$(BIN)/python -m pytest -n 2 -q -m ''
 
 bench: $(STAMP)
-	$(BIN)/python -m lattice.bench
+	mkdir -p $(OUT)
+	$(BIN)/python -m lattice.bench --json | tee $(OUT)/bench-lattice.jsonl
+	$(BIN)/python -m continuum.bench | tee $(OUT)/bench-continuum.jsonl
 
 lint: $(STAMP)
 	$(BIN)/ruff check lattice continuum compare tests

@@ -1,0 +1,101 @@
+"""The demo: space-time strain of the paper's p = 1.5 pulse (its figure 1, right column).
+
+``python -m compare.demo --out out/`` runs the chain for d0 = 0, 0.001, 0.01 from the
+right-moving sech pulse (a = 0.01, b = 0.3, eps = 1) and writes
+
+* ``spacetime_p1.5.png``: strain contours over (n, t) with the predicted shock time;
+* ``spacetime_p1.5.nc``: the runs' space-time records (NetCDF, provenance in the attrs).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from lattice import Chain, Hertz, State, simulate
+
+from ._io import atomic_path, versions
+
+P, A, B, EPS = 1.5, 0.01, 0.3, 1.0
+PRECOMPRESSIONS = (0.0, 0.001, 0.01)
+
+
+def predicted_shock_time(p, d0, a=A, b=B):
+    """T_s of the continuum (characteristics); None while the continuum is unavailable."""
+    try:
+        from continuum import Flux, Sech, shock_time
+    except ImportError:
+        return None
+    return float(shock_time(Flux(p=p, delta0=d0), Sech(a=a, b=b)).time)
+
+
+def pulse_state(chain: Chain, center: float):
+    law = chain.law
+    n = chain.contacts.astype(float)
+    z = np.clip(B * EPS * (n - center), -700, 700)
+    y0 = A / np.cosh(z)
+    dy = -B * np.tanh(z) * y0
+    phi = np.sqrt(law.p) * (law.delta0 + y0) ** ((law.p - 1) / 2)
+    return State.from_strain(chain, y0, -EPS * phi * dy)
+
+
+def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xarray as xr
+    from tqdm.auto import tqdm
+
+    fig, axes = plt.subplots(1, len(PRECOMPRESSIONS), figsize=(12, 4), sharey=True,
+                             constrained_layout=True)
+    datasets = {}
+    for ax, d0 in zip(axes, tqdm(PRECOMPRESSIONS, desc="demo runs"), strict=True):
+        chain = Chain(law=Hertz(p=P, delta0=d0), sites=sites, boundary="fixed")
+        result = simulate(chain, pulse_state(chain, center=sites / 5), [t_end], record=record)
+        ts = predicted_shock_time(P, d0)
+        mesh = ax.pcolormesh(result.n, result.record_t, result.record_strain, shading="auto",
+                             cmap="viridis")
+        if ts is not None:
+            ax.axhline(ts / EPS, color="0.6", lw=1.5, label=f"predicted $t_s$ = {ts / EPS:.1f}")
+            ax.legend(loc="upper left", fontsize=8)
+        front = result.n[np.argmax(result.record_strain[-1])]
+        ax.set(title=f"p = {P}, $\\delta_0$ = {d0:g}", xlabel="contact n",
+               xlim=(sites / 5 - 40, front + 40))
+        fig.colorbar(mesh, ax=ax, label="strain $y_n$")
+        ds = result.to_xarray()
+        ds.attrs["predicted_shock_time"] = np.nan if ts is None else ts
+        datasets[f"d0={d0:g}"] = ds
+    axes[0].set_ylabel("t")
+    out.mkdir(parents=True, exist_ok=True)
+    png, nc = out / "spacetime_p1.5.png", out / "spacetime_p1.5.nc"
+    with atomic_path(png) as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
+    plt.close(fig)
+    merged = xr.concat(
+        [ds.drop_attrs().expand_dims(delta0=[float(k[3:])]) for k, ds in datasets.items()],
+        dim="delta0",
+    )
+    merged.attrs = {"title": "hertzshock demo: p = 1.5 sech pulse",
+                    "versions": json.dumps(versions()),
+                    "runs": json.dumps({k: ds.attrs for k, ds in datasets.items()}, default=str)}
+    with atomic_path(nc) as tmp:
+        merged.to_netcdf(tmp)
+    return [png, nc]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m compare.demo", description=__doc__)
+    ap.add_argument("--out", default="out", help="output folder (default: out)")
+    args = ap.parse_args(argv)
+    for path in run(Path(args.out)):
+        print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
