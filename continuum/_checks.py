@@ -12,7 +12,9 @@ from numbers import Real
 
 import numpy as np
 
-__all__ = ["as_points", "finite", "in_set", "nonnegative", "positive", "time_value"]
+__all__ = [
+    "as_points", "finite", "in_set", "nonnegative", "optional_fraction", "positive", "time_value",
+]
 
 
 def _real(name: str, value: object) -> float:
@@ -33,7 +35,9 @@ def positive(name: str, value: object) -> float:
     """Return ``value`` as a float, requiring ``0 < value < inf``."""
     v = _real(name, value)
     if not (math.isfinite(v) and v > 0.0):
-        raise ValueError(f"`{name}` must be positive and finite, got {v!r}; allowed: 0 < {name} < inf")
+        raise ValueError(
+            f"`{name}` must be positive and finite, got {v!r}; allowed: 0 < {name} < inf"
+        )
     return v
 
 
@@ -65,5 +69,16 @@ def as_points(name: str, x: object) -> np.ndarray:
     if arr.size == 0:
         raise ValueError(f"`{name}` must contain at least one point, got an empty array")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"`{name}` must be finite everywhere; got {np.count_nonzero(~np.isfinite(arr))} non-finite values")
+        bad = np.count_nonzero(~np.isfinite(arr))
+        raise ValueError(f"`{name}` must be finite everywhere; got {bad} non-finite values")
     return arr
+
+
+def optional_fraction(name: str, value: object) -> float | None:
+    """Return None or a float with ``0 < value < 1``."""
+    if value is None:
+        return None
+    v = _real(name, value)
+    if not 0.0 < v < 1.0:
+        raise ValueError(f"`{name}` must satisfy 0 < {name} < 1, got {v!r}")
+    return v

@@ -24,7 +24,7 @@ import numpy as np
 
 from ._checks import finite, in_set, nonnegative, positive
 
-__all__ = ["Flux"]
+__all__ = ["CappedFlux", "Flux"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -142,7 +142,9 @@ class Flux:
             wrong sign.
         """
         if self.p == 1.0:
-            raise ValueError("`p` = 1.0 has a constant speed `df`, which has no inverse; allowed: p != 1")
+            raise ValueError(
+                "`p` = 1.0 has a constant speed `df`, which has no inverse; allowed: p != 1"
+            )
         s = np.asarray(s, dtype=float)
         m = self.direction * s
         if np.any(m < 0.0) or np.any(np.isnan(m)):
@@ -164,6 +166,81 @@ class Flux:
 
     def rankine_hugoniot(self, left: np.ndarray | float, right: np.ndarray | float) -> np.ndarray:
         """Shock speed ``(f(l) - f(r)) / (l - r)``; ``df(l)`` where ``l == r``."""
+        left = np.asarray(left, dtype=float)
+        right = np.asarray(right, dtype=float)
+        jump = left - right
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sigma = (self.f(left) - self.f(right)) / jump
+        return np.where(jump == 0.0, self.df(left), sigma)
+
+
+@dataclass(frozen=True, kw_only=True)
+class CappedFlux:
+    """A flux continued linearly below ``level``: the speed cap for tail-dominated data.
+
+    .. math::
+
+        f_\\ell(Y) = \\begin{cases} f(Y) & Y \\ge \\ell \\\\
+                     f(\\ell) + f'(\\ell)\\,(Y - \\ell) & Y < \\ell \\end{cases}
+
+    ``f_l`` is C1 and keeps the convexity of ``f`` (its derivative is continuous and
+    monotone), so every entropy-solution result holds for it. States below ``level``
+    move at the speed of ``level``; with ``p < 1, delta0 = 0`` this removes the infinite
+    speed of the vacuum state. The error against ``f`` is confined to states below
+    ``level`` and to shock speeds, perturbed by ``O(|f(l) - l f'(l)| / jump)``.
+
+    Parameters
+    ----------
+    flux : Flux
+        The flux to cap.
+    level : float
+        The state below which the flux is linear, finite, ``level > -delta0``.
+    """
+
+    flux: Flux
+    level: float
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.flux, Flux):
+            raise TypeError(f"`flux` must be a Flux, got {type(self.flux).__name__}")
+        lv = finite("level", self.level)
+        if not lv > -self.flux.delta0:
+            raise ValueError(
+                f"`level` must satisfy level > -delta0 = {-self.flux.delta0}, got {lv}"
+            )
+        object.__setattr__(self, "level", lv)
+
+    p = property(lambda self: self.flux.p)
+    delta0 = property(lambda self: self.flux.delta0)
+    direction = property(lambda self: self.flux.direction)
+    convexity = property(lambda self: self.flux.convexity)
+
+    def f(self, y):
+        """Capped flux, same shape as ``y``."""
+        y = np.asarray(y, dtype=float)
+        lv = self.level
+        lin = float(self.flux.f(lv)) + float(self.flux.df(lv)) * (y - lv)
+        return np.where(y >= lv, self.flux.f(np.maximum(y, lv)), lin)
+
+    def df(self, y):
+        """Capped speed ``f'(max(y, level))``."""
+        return self.flux.df(np.maximum(np.asarray(y, dtype=float), self.level))
+
+    def d2f(self, y):
+        """``f''(y)`` above ``level``, 0 below."""
+        y = np.asarray(y, dtype=float)
+        return np.where(y >= self.level, self.flux.d2f(np.maximum(y, self.level)), 0.0)
+
+    def inverse_df(self, s):
+        """The state ``>= level`` with speed ``s`` (``level`` at the capped speed)."""
+        return np.maximum(self.flux.inverse_df(s), self.level)
+
+    def speed_range(self, lo: float, hi: float) -> tuple[float, float]:
+        """Smallest and largest capped speed over states in ``[lo, hi]``."""
+        return self.flux.speed_range(max(lo, self.level), max(hi, self.level))
+
+    def rankine_hugoniot(self, left, right):
+        """Shock speed of the capped flux; ``df(l)`` where ``l == r``."""
         left = np.asarray(left, dtype=float)
         right = np.asarray(right, dtype=float)
         jump = left - right

@@ -299,7 +299,9 @@ class Custom(Profile):
         if isinstance(self.nodes, bool) or not isinstance(self.nodes, int | np.integer) or not (
             2 <= self.nodes <= 64
         ):
-            raise ValueError(f"`nodes` must be an integer with 2 <= nodes <= 64, got {self.nodes!r}")
+            raise ValueError(
+                f"`nodes` must be an integer with 2 <= nodes <= 64, got {self.nodes!r}"
+            )
         probe = self.center + self.width * np.linspace(-40.0, 40.0, 40001)
         for name in ("func", "dfunc"):
             vals = np.asarray(getattr(self, name)(probe), dtype=float)

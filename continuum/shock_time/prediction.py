@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
-from .._checks import positive
+from .._checks import optional_fraction, positive
 from ..flux import Flux
 from ..profiles import Profile, Sech, Step, _domain
 
@@ -82,15 +82,6 @@ class ShockPrediction:
         }
 
 
-def _theta(theta: object) -> float | None:
-    if theta is None:
-        return None
-    v = positive("theta", theta)
-    if not v < 1.0:
-        raise ValueError(f"`theta` must satisfy 0 < theta < 1, got {v!r}")
-    return v
-
-
 def shock_time(
     flux: Flux,
     profile: Profile,
@@ -135,10 +126,12 @@ def shock_time(
         raise TypeError(f"`flux` must be a Flux, got {type(flux).__name__}")
     if not isinstance(profile, Profile):
         raise TypeError(f"`profile` must be a Profile, got {type(profile).__name__}")
-    theta = _theta(theta)
+    theta = optional_fraction("theta", theta)
     dom = None if domain is None else _domain(domain)
     if flux.convexity == "linear":
-        return ShockPrediction(time=math.inf, reason="linear flux (p = 1): no breaking", theta=theta)
+        return ShockPrediction(
+            time=math.inf, reason="linear flux (p = 1): no breaking", theta=theta
+        )
     if isinstance(profile, Step):
         return _step(flux, profile, theta)
     if isinstance(profile, Sech):
