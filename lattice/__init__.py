@@ -13,8 +13,8 @@ initial states (:mod:`lattice.state`), integrators (:mod:`lattice.integrators`) 
 from .chain import BOUNDARIES, Chain
 from .errors import IncompleteRunError, LatticeError, NonFiniteError
 from .integrators import (
-    INTEGRATORS,
     DOP853,
+    INTEGRATORS,
     Auto,
     BlanesMoan4,
     Integrator,

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from functools import partial
 
 import numpy as np
 
@@ -97,7 +98,7 @@ def bench_matching_error(cases, emit, sites=400, t_end=30.0):
         times = [0.0, t_end]
         ref = simulate(chain, state, times, DOP853(rtol=1e-13, atol=1e-16)).strain[-1]
         dop = DOP853(rtol=1e-8, atol=1e-11)
-        t_dop = _median_time(lambda: simulate(chain, state, times, dop), repeats=3)
+        t_dop = _median_time(partial(simulate, chain, state, times, dop), repeats=3)
         target = _final_error(simulate(chain, state, times, dop), ref)
         emit({"bench": "lattice.matching_error", "p": p, "delta0": d0, "integrator": "dop853",
               "rtol": 1e-8, "error": target, "seconds": t_dop})
@@ -111,7 +112,7 @@ def bench_matching_error(cases, emit, sites=400, t_end=30.0):
                 err = _final_error(run, ref)
                 if err > target:
                     dt /= 1.5
-            secs = _median_time(lambda dt=dt: simulate(chain, state, times, integ_cls(dt=dt)),
+            secs = _median_time(partial(simulate, chain, state, times, integ_cls(dt=dt)),
                                 repeats=3)
             emit({"bench": "lattice.matching_error", "p": p, "delta0": d0, "integrator": name,
                   "dt": dt, "error": err, "target_error": target, "seconds": secs,

@@ -30,7 +30,6 @@ from functools import cache
 
 import numpy as np
 
-from . import _kernels as K
 from . import _validate as check
 
 __all__ = [

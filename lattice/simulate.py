@@ -47,7 +47,7 @@ class RunStats:
 
 @dataclass(frozen=True, eq=False)
 class LatticeRun:
-    """Snapshots of a chain run.
+    r"""Snapshots of a chain run.
 
     Attributes
     ----------

@@ -75,7 +75,8 @@ class State:
         """
         m = chain.n_contacts
         y = check.array("strain", strain, (m,))
-        ydot = np.zeros(m) if strain_rate is None else check.array("strain_rate", strain_rate, (m,))
+        ydot = (np.zeros(m) if strain_rate is None
+                else check.array("strain_rate", strain_rate, (m,)))
         n = chain.sites
         if chain.boundary == "fixed":
             u, v = -np.cumsum(y)[:n], -np.cumsum(ydot)[:n]
