@@ -148,6 +148,9 @@ class Verlet(Composition):
 
     name = "verlet"
     order = 2
+    #: h*omega_max = 0.1 by default: second order needs small steps for ~1e-4 accuracy
+    #: (measured, docs/lattice.md); the 4th-order methods keep 1/4 of their limit.
+    safety = 0.05
     a: tuple = (1.0,)
     b: tuple = (0.5, 0.5)
 
