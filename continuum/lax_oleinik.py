@@ -95,6 +95,8 @@ class _HopfLax:
                 "0 < theta < 1 to cap the speed of states below theta * amplitude"
             )
         c, w = profile.center, profile.width
+        pad = w + 1e-9 * (wr - wl + abs(wl) + abs(wr))  # rounding of M at the window ends
+        wl, wr = wl - pad, wr + pad
         parts = [np.linspace(wl, wr, N_COARSE)]
         cl, cr = max(wl, c - CORE * w), min(wr, c + CORE * w)
         if cr > cl:
