@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._checks import as_points, optional_fraction, time_value
-from .errors import BreakingError
+from .errors import BreakingError, ContinuumError
 from .flux import CappedFlux, Flux
 from .profiles import Profile
 from .roots import solve_increasing
@@ -72,6 +72,8 @@ def characteristic_profile(
     ------
     BreakingError
         If ``t > T_s`` (the characteristics have crossed); ``.shock_time`` holds ``T_s``.
+    ContinuumError
+        If a foot is not inside the bracket given by ``profile.bounds`` (wrong bounds).
     """
     if not isinstance(flux, Flux):
         raise TypeError(f"`flux` must be a Flux, got {type(flux).__name__}")
@@ -118,4 +120,11 @@ def characteristic_profile(
         guess,
         xtol=XTOL * np.maximum(np.abs(flat), profile.width),
     )
+    residual, _ = fun(feet, None)
+    scale = np.maximum(np.abs(flat), profile.width)
+    if np.any(np.abs(residual - flat) > 1e-9 * scale):
+        raise ContinuumError(
+            "characteristics: the speed bracket from `profile.bounds` "
+            f"{profile.bounds} does not contain every foot; pass the true bounds"
+        )
     return profile(feet).reshape(x.shape)

@@ -87,3 +87,18 @@ def test_characteristic_profile_rejects_bad_input():
 def test_characteristic_profile_keeps_the_shape_of_x():
     y = characteristic_profile(Flux(p=1.5, delta0=0.0), Sech(), np.zeros((3, 4)), 10.0)
     assert y.shape == (3, 4)
+
+
+def test_characteristic_profile_detects_wrong_profile_bounds():
+    from continuum import ContinuumError, Custom
+
+    def f(x):
+        return 0.01 / np.cosh(np.clip(0.3 * x, -700, 700))
+
+    def df(x):
+        u = np.clip(0.3 * x, -700, 700)
+        return -0.003 * np.tanh(u) / np.cosh(u)
+
+    wrong = Custom(func=f, dfunc=df, width=1 / 0.3, bounds=(0.009, 0.01))
+    with pytest.raises(ContinuumError, match=r"does not contain every foot"):
+        characteristic_profile(Flux(p=1.5, delta0=0.0), wrong, np.linspace(-30, 30, 61), 20.0)
