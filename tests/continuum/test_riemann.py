@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from continuum import Flux, RiemannSolution, osher_flux, riemann
 
@@ -82,3 +84,25 @@ def test_riemann_rejects_bad_input():
         RiemannSolution(flux=flux, left=0.0, right=1.0, kind="wave")
     with pytest.raises(TypeError, match=r"`flux` must be a Flux"):
         riemann(None, 0.0, 1.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    p=st.floats(0.2, 4.0),
+    d0=st.floats(0.0, 0.05),
+    direction=st.sampled_from([1, -1]),
+    left=st.floats(1e-4, 0.05),
+    right=st.floats(1e-4, 0.05),
+)
+def test_riemann_property_entropy_and_godunov_flux(p, d0, direction, left, right):
+    flux = Flux(p=p, delta0=d0, direction=direction)
+    sol = riemann(flux, left, right)
+    if sol.kind == "shock":
+        assert flux.df(left) >= sol.speed >= flux.df(right)
+    xi = np.linspace(-10.0, 10.0, 201)
+    q = sol.sample(xi)
+    lo, hi = min(left, right), max(left, right)
+    assert np.all((q >= lo * (1 - 1e-12)) & (q <= hi * (1 + 1e-12)))  # maximum principle
+    assert np.all(np.diff(q) * np.sign(right - left) >= -1e-15)  # monotone in xi
+    godunov = float(flux.f(sol.sample(0.0)))
+    assert float(osher_flux(flux, left, right)) == pytest.approx(godunov, rel=1e-12, abs=1e-300)

@@ -142,3 +142,14 @@ def test_shock_prediction_validates_and_converts():
     with pytest.raises(ValueError, match=r"`eps` must be positive"):
         pred.lattice_time(0.0)
     assert ShockPrediction(time=math.inf).to_dict()["time"] is None
+
+
+@pytest.mark.parametrize("half_width", [10.0, 20.0, 50.0])
+def test_shock_time_softening_vacuum_on_a_domain_matches_closed_form(half_width):
+    p, a, b = 0.5, 0.01, 0.3
+    q = (p - 1) / 2
+    z = b * half_width
+    expected = 2 / ((1 - p) * math.sqrt(p) * a**q * b * math.tanh(z) * math.cosh(z) ** (-q))
+    pred = shock_time(Flux(p=p, delta0=0.0), Sech(), domain=(-half_width, half_width))
+    assert pred.degenerate and pred.x0 == pytest.approx(-half_width, rel=1e-15)
+    assert pred.time == pytest.approx(expected, rel=1e-13)
