@@ -68,7 +68,7 @@ def forces(code, pmode, k, c0, c1, y, f, lo, hi):
         else:
             for i in range(lo, hi):
                 x = c1 + y[i]
-                x = x if x > 0.0 else 0.0
+                x = x if (x > 0.0 or not clip) else 0.0
                 f[i] = x**c0
     elif code == LINEAR:
         for i in range(lo, hi):

@@ -226,7 +226,8 @@ def _check_times(times) -> np.ndarray:
     if not np.all(np.isfinite(t)):
         raise ValueError("`times` has a non-finite entry; allowed: finite times >= 0")
     if t[0] < 0:
-        raise ValueError(f"`times`[0] = {t[0]!r} is before the start; allowed: times >= 0")
+        raise ValueError(f"`times`[0] = {float(t[0])!r} is before the start; "
+                         "allowed: times >= 0")
     if np.any(np.diff(t) <= 0):
         raise ValueError("`times` must be strictly increasing")
     return t
