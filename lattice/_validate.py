@@ -13,6 +13,8 @@ import numpy as np
 
 def finite(name: str, value: float) -> float:
     """Return ``value`` as a float; raise if it is not a finite real number."""
+    if isinstance(value, (str, bytes, bool)):
+        raise TypeError(f"`{name}` must be a real number, got {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):

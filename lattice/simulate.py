@@ -118,6 +118,7 @@ class _System:
         self.y = np.empty(n + 1)
         self.f = np.empty(n + 1)
         self.steps_done = 0
+        self.t_checked = 0.0
         self.refresh_forces(0.0)
 
     def wall(self, t):
@@ -178,8 +179,11 @@ class _System:
     def check_finite(self, t):
         bad = K.first_nonfinite(self.u, self.v)
         if bad >= 0:
-            raise NonFiniteError(self.steps_done, t, bad,
-                                 "reduce `dt` or check the force law's range")
+            raise NonFiniteError(
+                self.steps_done, t, bad,
+                f"the state was finite at the previous check (t = {self.t_checked:.6g}); "
+                "reduce `dt` or check the force law's range")
+        self.t_checked = t
 
 
 def _reach_strain(law, energy: float) -> float:

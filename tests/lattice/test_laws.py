@@ -177,3 +177,8 @@ def test_law_is_frozen_and_keyword_only():
         law.p = 2.0
     with pytest.raises(TypeError):
         Hertz(1.5)
+
+
+def test_hertz_rejects_a_string_exponent():
+    with pytest.raises(TypeError, match="`p` must be a real number"):
+        Hertz(p="1.5")
