@@ -166,12 +166,7 @@ class Flux:
 
     def rankine_hugoniot(self, left: np.ndarray | float, right: np.ndarray | float) -> np.ndarray:
         """Shock speed ``(f(l) - f(r)) / (l - r)``; ``df(l)`` where ``l == r``."""
-        left = np.asarray(left, dtype=float)
-        right = np.asarray(right, dtype=float)
-        jump = left - right
-        with np.errstate(divide="ignore", invalid="ignore"):
-            sigma = (self.f(left) - self.f(right)) / jump
-        return np.where(jump == 0.0, self.df(left), sigma)
+        return _rankine_hugoniot(self, left, right)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -241,9 +236,14 @@ class CappedFlux:
 
     def rankine_hugoniot(self, left, right):
         """Shock speed of the capped flux; ``df(l)`` where ``l == r``."""
-        left = np.asarray(left, dtype=float)
-        right = np.asarray(right, dtype=float)
-        jump = left - right
-        with np.errstate(divide="ignore", invalid="ignore"):
-            sigma = (self.f(left) - self.f(right)) / jump
-        return np.where(jump == 0.0, self.df(left), sigma)
+        return _rankine_hugoniot(self, left, right)
+
+
+def _rankine_hugoniot(flux, left, right) -> np.ndarray:
+    """``(f(l) - f(r)) / (l - r)``, and ``df(l)`` where ``l == r``, for any flux object."""
+    left = np.asarray(left, dtype=float)
+    right = np.asarray(right, dtype=float)
+    jump = left - right
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sigma = (flux.f(left) - flux.f(right)) / jump
+    return np.where(jump == 0.0, flux.df(left), sigma)
