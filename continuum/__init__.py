@@ -6,8 +6,9 @@
 
 Flux and initial profiles, the predicted breaking time, the exact solution by
 characteristics before breaking, the exact entropy solution (Hopf-Lax / Lax-Oleinik)
-at any time, exact Riemann solutions and the Osher (Godunov) flux. This package never
-imports ``lattice`` or ``compare``.
+at any time, exact Riemann solutions and the Osher (Godunov) flux, our own finite-volume
+schemes (:mod:`continuum.fv`) and one entry point for every method, :func:`solve`. This
+package never imports ``lattice`` or ``compare``.
 """
 
 from .characteristics import characteristic_profile
@@ -18,30 +19,46 @@ from .errors import (
     IncompleteRunError,
     NonFiniteError,
 )
+from .field import ContinuumField, FieldStats
 from .flux import Flux
+from .fv import LIMITERS, TIME_STEPPERS, ContactLossError, Godunov, Grid, Muscl
 from .lax_oleinik import Shocks, lax_oleinik, shocks
 from .profiles import Custom, Profile, Sech, Step
 from .riemann import RiemannSolution, osher_flux, riemann
 from .shock_time import ShockPrediction, shock_time
+from .solve import SOLVERS, get_solver, solve
+from .solver import Solver
 
 __all__ = [
     "BreakingError",
     "CFLError",
+    "ContactLossError",
     "ContinuumError",
+    "ContinuumField",
     "Custom",
+    "FieldStats",
     "Flux",
+    "Godunov",
+    "Grid",
     "IncompleteRunError",
+    "LIMITERS",
+    "Muscl",
     "NonFiniteError",
     "Profile",
     "RiemannSolution",
+    "SOLVERS",
     "Sech",
     "ShockPrediction",
     "Shocks",
+    "Solver",
     "Step",
+    "TIME_STEPPERS",
     "characteristic_profile",
+    "get_solver",
     "lax_oleinik",
     "osher_flux",
     "riemann",
     "shock_time",
     "shocks",
+    "solve",
 ]

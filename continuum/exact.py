@@ -1,0 +1,128 @@
+"""The exact solutions as solvers: characteristics and Lax-Oleinik through :func:`solve`.
+
+Both return exact cell averages by default. The Hopf-Lax potential
+``u(X, T) = integral^X Y dX`` is known in closed form at every edge from the local
+state ``Y`` and its foot ``X0 = X - T f'(Y)``,
+
+.. math::
+
+    u(X, T) = U_0(X_0) + T\\,\\big(Y f'(Y) - f(Y)\\big),
+
+(the Legendre transform ``L(f'(Y)) = Y f'(Y) - f(Y)``; continuous across shocks), so a
+cell average is ``(u(X_{i+1}) - u(X_i)) / dx`` at the cost of ``n + 1`` point values.
+This holds wherever the solution is a smooth-data value ``Y0(X0)`` or lies in a fan
+issued by a jump of the data (whose foot is the jump), i.e. everywhere.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ._checks import in_set, optional_fraction
+from .characteristics import characteristic_profile
+from .errors import BreakingError
+from .flux import CappedFlux
+from .lax_oleinik import lax_oleinik
+from .shock_time import shock_time
+from .solver import Outcome, Solver
+
+__all__ = ["SAMPLES", "Characteristics", "LaxOleinik"]
+
+#: What an exact solver stores: exact cell averages, or point values at the centres.
+SAMPLES = ("averages", "centers")
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Exact(Solver):
+    """Options of the exact solvers.
+
+    Parameters
+    ----------
+    theta : float or None
+        ``0 < theta < 1``: cap the speed of states below ``theta * amplitude``
+        (tail-dominated data, see :func:`~continuum.characteristics.characteristic_profile`).
+    sample : {"averages", "centers"}
+        Exact cell averages (default) or point values at the cell centres.
+    """
+
+    theta: float | None = None
+    sample: str = "averages"
+
+    order: ClassVar[float] = math.inf
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "theta", optional_fraction("theta", self.theta))
+        in_set("sample", self.sample, SAMPLES)
+
+    @property
+    def values(self) -> str:  # type: ignore[override]
+        """``"averages"`` or ``"centers"``, as asked by ``sample``."""
+        return self.sample
+
+    def _point(self, flux, profile, x: np.ndarray, t: float) -> np.ndarray:
+        raise NotImplementedError  # pragma: no cover - abstract
+
+    def _solve(self, flux, profile, grid, times: np.ndarray) -> Outcome:
+        self._check(flux, profile, times)
+        speed = flux
+        if self.theta is not None:
+            speed = CappedFlux(flux=flux, level=self.theta * profile.amplitude)
+        out = np.empty((times.size, grid.cells))
+        edges = grid.edges
+        for k, t in enumerate(times):
+            t = float(t)
+            if self.sample == "centers":
+                out[k] = self._point(flux, profile, grid.centers, t)
+            elif t == 0.0:
+                out[k] = profile.cell_averages(edges)
+            else:
+                y = self._point(flux, profile, edges, t)
+                slope = speed.df(y)
+                u = profile.antiderivative(edges - t * slope) + t * (y * slope - speed.f(y))
+                out[k] = np.diff(u) / grid.dx
+        return Outcome(out)
+
+    def _check(self, flux, profile, times) -> None:
+        """Refuse what the method cannot do before computing anything."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Characteristics(_Exact):
+    """Method of characteristics (paper eq. 14): exact before breaking, refused after.
+
+    Raises :class:`~continuum.errors.BreakingError` (before any work) if a requested
+    time is past the breaking time ``T_s``. Options as in :class:`_Exact`.
+    """
+
+    name: ClassVar[str] = "characteristics"
+
+    def _check(self, flux, profile, times) -> None:
+        if not profile.smooth or flux.convexity == "linear":
+            return  # characteristic_profile raises (or translates) itself
+        t_s = shock_time(flux, profile, theta=self.theta).time
+        if float(times[-1]) > t_s:
+            raise BreakingError(
+                f"characteristics asked for at T = {float(times[-1]):g}, past the breaking "
+                f"time T_s = {t_s:.10g}; use method='lax_oleinik' or a finite-volume scheme",
+                shock_time=t_s,
+            )
+
+    def _point(self, flux, profile, x, t):
+        return characteristic_profile(flux, profile, x, t, theta=self.theta)
+
+
+@dataclass(frozen=True, kw_only=True)
+class LaxOleinik(_Exact):
+    """Exact entropy solution at any time (Hopf-Lax / Lax-Oleinik formula).
+
+    Options as in :class:`_Exact`.
+    """
+
+    name: ClassVar[str] = "lax_oleinik"
+
+    def _point(self, flux, profile, x, t):
+        return lax_oleinik(flux, profile, x, t, theta=self.theta)

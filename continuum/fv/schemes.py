@@ -1,0 +1,376 @@
+"""Conservative finite-volume schemes: Godunov and MUSCL, as data over one shared loop.
+
+Both update cell averages by
+
+.. math::
+
+    \\frac{d u_i}{dT} = -\\frac{F_{i+1/2} - F_{i-1/2}}{\\Delta x}, \\qquad
+    F_{i+1/2} = F^{\\rm Osher}(q^L_{i+1/2}, q^R_{i+1/2}),
+
+with the exact Godunov flux of :func:`~continuum.riemann.osher_flux` at every interface
+(``min f`` over ``[qL, qR]`` or ``max f`` over ``[qR, qL]``; for this monotone flux it
+upwinds in either direction, and stays exact where the base is clipped). A scheme is its
+reconstruction of the interface states (piecewise constant for :class:`Godunov`,
+limited piecewise linear for :class:`Muscl`) plus a time stepper of
+:mod:`~continuum.fv.stepping`; :func:`march` is the only loop. The step is CFL-adaptive,
+``dt = cfl dx / max|f'(u)|`` (the largest speed over the current range of ``u``, exact
+because ``|f'|`` is monotone), and lands exactly on each requested time.
+
+Boundaries (ghost cells): ``outflow`` (zero gradient), ``periodic``, and ``inflow``
+(the fixed state ``inflow`` upstream, i.e. on the left for ``direction = +1`` and on the
+right for ``-1``; zero gradient downstream).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from .._checks import finite, positive
+from ..errors import CFLError, ContinuumError, IncompleteRunError, NonFiniteError
+from ..riemann import osher_flux
+from ..solver import Outcome, Solver
+from .grid import Grid
+from .limiters import LIMITERS
+from .stepping import TIME_STEPPERS, TimeStepper
+
+__all__ = ["BOUNDARIES", "ContactLossError", "FiniteVolume", "Godunov", "Muscl", "march"]
+
+#: Boundary conditions of the finite-volume schemes.
+BOUNDARIES = ("outflow", "periodic", "inflow")
+#: Default cap on the number of time steps of one run.
+MAX_STEPS = 1_000_000
+#: States below ``-delta0`` by more than this (relative to the data's scale) are an error.
+CONTACT_TOL = 1e-12
+
+
+class ContactLossError(ContinuumError):
+    """A finite-volume state fell below contact loss, ``delta0 + Y < 0``."""
+
+
+def _closest(name: str, value: object, allowed) -> str:
+    import difflib
+
+    near = difflib.get_close_matches(str(value), list(allowed), n=1)
+    hint = f"; did you mean {near[0]!r}?" if near else ""
+    return f"`{name}` must be one of {tuple(allowed)}, got {value!r}{hint}"
+
+
+@dataclass(frozen=True, kw_only=True)
+class FiniteVolume(Solver):
+    """Options shared by the finite-volume schemes (abstract).
+
+    A scheme subclass sets ``name``, ``order``, ``ghosts`` (ghost cells per side),
+    implements :meth:`interfaces` and the properties :attr:`cfl_limit` and
+    :attr:`stepper`.
+
+    Parameters
+    ----------
+    cfl : float
+        Courant number ``dt max|f'| / dx``, ``0 < cfl <= cfl_limit`` of the scheme.
+    boundary : {"outflow", "periodic", "inflow"}
+        Boundary condition at both ends (see the module docstring).
+    inflow : float or None
+        The fixed upstream state; required with ``boundary="inflow"``, else None.
+    max_steps : int
+        Time steps allowed before the run fails with
+        :class:`~continuum.errors.IncompleteRunError`, ``1 <= max_steps``.
+    """
+
+    cfl: float = 0.9
+    boundary: str = "outflow"
+    inflow: float | None = None
+    max_steps: int = MAX_STEPS
+
+    ghosts: ClassVar[int] = 1
+
+    def __post_init__(self) -> None:
+        c = positive("cfl", self.cfl)
+        if c > self.cfl_limit:
+            raise ValueError(
+                f"`cfl` = {c!r} is above the stability limit of {self.describe()}; "
+                f"allowed: 0 < cfl <= {self.cfl_limit:.6g}"
+            )
+        object.__setattr__(self, "cfl", c)
+        if self.boundary not in BOUNDARIES:
+            raise ValueError(_closest("boundary", self.boundary, BOUNDARIES))
+        if (self.boundary == "inflow") != (self.inflow is not None):
+            raise ValueError(
+                f"`inflow` must be a state exactly when boundary='inflow'; got "
+                f"boundary={self.boundary!r}, inflow={self.inflow!r}"
+            )
+        if self.inflow is not None:
+            object.__setattr__(self, "inflow", finite("inflow", self.inflow))
+        m = self.max_steps
+        if isinstance(m, bool) or not isinstance(m, int | np.integer) or m < 1:
+            raise ValueError(f"`max_steps` must be an integer with 1 <= max_steps, got {m!r}")
+
+    # -- what a scheme defines -----------------------------------------------------
+    @property
+    def cfl_limit(self) -> float:  # pragma: no cover - abstract
+        """Largest stable (TVD) Courant number."""
+        raise NotImplementedError
+
+    @property
+    def stepper(self) -> TimeStepper:  # pragma: no cover - abstract
+        """The time-stepping table."""
+        raise NotImplementedError
+
+    def describe(self) -> str:
+        """A short human name of the scheme and its options."""
+        return self.name
+
+    def interfaces(self, ext: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Interface states ``(qL, qR)``, each shape (n + 1,), from ``ext`` (n + 2 ghosts)."""
+        raise NotImplementedError  # pragma: no cover - abstract
+
+    # -- the solver interface --------------------------------------------------------
+    def _solve(self, flux, profile, grid: Grid, times: np.ndarray) -> Outcome:
+        u0 = grid.averages(profile)
+        floor = -flux.delta0
+        if float(u0.min()) < floor - CONTACT_TOL * max(float(np.abs(u0).max()), flux.delta0):
+            raise ValueError(
+                f"`profile` has cell averages down to {float(u0.min())!r}, below contact "
+                f"loss; allowed: Y0 >= -delta0 = {floor!r}"
+            )
+        if self.inflow is not None and self.inflow < floor:
+            raise ValueError(
+                f"`inflow` = {self.inflow!r} is below contact loss; allowed: "
+                f"inflow >= -delta0 = {floor!r}"
+            )
+        return march(self, flux, u0, grid.dx, times)
+
+
+def _fill(ext: np.ndarray, u: np.ndarray, g: int, boundary: str, upstream_left: bool,
+          inflow: float | None) -> None:
+    """Copy ``u`` into ``ext[g:-g]`` and set the ``g`` ghost cells of each side."""
+    ext[g:-g] = u
+    if boundary == "periodic":
+        ext[:g] = u[-g:] if u.size >= g else np.resize(u, g)
+        ext[-g:] = u[:g] if u.size >= g else np.resize(u, g)
+        return
+    ext[:g] = u[0]
+    ext[-g:] = u[-1]
+    if boundary == "inflow":
+        if upstream_left:
+            ext[:g] = inflow
+        else:
+            ext[-g:] = inflow
+
+
+def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
+          times: np.ndarray) -> Outcome:
+    """The shared time loop of every finite-volume scheme.
+
+    Parameters
+    ----------
+    scheme : FiniteVolume
+        Reconstruction, time stepper, CFL number, boundary, step cap.
+    flux : Flux or CappedFlux
+        Anything with ``f``, ``speed_range``, ``delta0`` and ``direction``.
+    u0 : ndarray, shape (n,)
+        Initial cell averages.
+    dx : float
+        Cell width.
+    times : ndarray, shape (n_t,)
+        Strictly increasing snapshot times ``>= 0``.
+
+    Returns
+    -------
+    Outcome
+        ``strain`` of shape (n_t, n), steps, largest CFL number, RHS evaluations.
+
+    Raises
+    ------
+    NonFiniteError
+        A state became NaN or infinite.
+    ContactLossError
+        A state fell below ``-delta0`` (beyond rounding).
+    CFLError
+        The characteristic speed of the current states is unbounded.
+    IncompleteRunError
+        ``scheme.max_steps`` steps did not reach the last time.
+    """
+    n, g = u0.size, scheme.ghosts
+    weights = scheme.stepper.weights
+    upstream_left = flux.direction > 0
+    inflow = scheme.inflow
+    u = np.array(u0, dtype=float)
+    ext = np.empty(n + 2 * g)
+    prev = np.empty(n)
+    out = np.empty((times.size, n))
+    floor = -flux.delta0
+    scale = max(float(np.abs(u).max()), flux.delta0, abs(inflow or 0.0))
+    tol = CONTACT_TOL * scale
+    t, steps, max_cfl = 0.0, 0, 0.0
+
+    def flux_difference(v: np.ndarray) -> np.ndarray:
+        _fill(ext, v, g, scheme.boundary, upstream_left, inflow)
+        ql, qr = scheme.interfaces(ext)
+        face = osher_flux(flux, ql, qr)
+        return face[1:] - face[:-1]
+
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k, target in enumerate(times):
+            while t < target:
+                lo, hi = float(u.min()), float(u.max())
+                if not (math.isfinite(lo) and math.isfinite(hi)):
+                    bad = int(np.count_nonzero(~np.isfinite(u)))
+                    raise NonFiniteError(
+                        f"{scheme.name}: {bad} non-finite cells at T = {t:.10g} after "
+                        f"{steps} steps; the flux returned non-finite values"
+                    )
+                if lo < floor - tol:
+                    raise ContactLossError(
+                        f"{scheme.name}: a state fell to {lo!r} < -delta0 = {floor!r} at "
+                        f"T = {t:.10g} after {steps} steps"
+                    )
+                if steps >= scheme.max_steps:
+                    raise IncompleteRunError(
+                        f"{scheme.name}: stopped at T = {t:.10g} < requested T = "
+                        f"{float(times[-1]):.10g} after max_steps = {scheme.max_steps} "
+                        "steps; raise `max_steps` or coarsen the grid"
+                    )
+                if inflow is not None:
+                    lo, hi = min(lo, inflow), max(hi, inflow)
+                s_lo, s_hi = flux.speed_range(lo, hi)
+                speed = max(abs(s_lo), abs(s_hi))
+                if not math.isfinite(speed):
+                    raise CFLError(
+                        f"{scheme.name}: the characteristic speed of the states in "
+                        f"[{lo!r}, {hi!r}] is unbounded (p < 1 at delta0 + Y = 0); cap it "
+                        "with a CappedFlux (theta)"
+                    )
+                dt = scheme.cfl * dx / speed if speed > 0.0 else target - t
+                if t + dt >= target:
+                    dt, t_new = target - t, float(target)
+                else:
+                    t_new = t + dt
+                lam = dt / dx
+                max_cfl = max(max_cfl, lam * speed)
+                if len(weights) > 1:
+                    prev[:] = u
+                for w in weights:
+                    d = flux_difference(u)
+                    if w == 0.0:
+                        u -= lam * d
+                    else:
+                        u *= 1.0 - w
+                        u -= ((1.0 - w) * lam) * d
+                        u += w * prev
+                steps += 1
+                t = t_new
+            out[k] = u
+        if not np.all(np.isfinite(u)):
+            raise NonFiniteError(
+                f"{scheme.name}: {int(np.count_nonzero(~np.isfinite(u)))} non-finite cells "
+                f"at the final T = {t:.10g}"
+            )
+    return Outcome(out, steps=steps, max_cfl=max_cfl,
+                   rhs_evaluations=steps * len(weights))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Godunov(FiniteVolume):
+    """First-order Godunov scheme: piecewise-constant states, exact Riemann flux, Euler.
+
+    .. math::
+
+        u_i^{n+1} = u_i^n - \\frac{\\Delta t}{\\Delta x}
+        \\big(F(u_i, u_{i+1}) - F(u_{i-1}, u_i)\\big)
+
+    Monotone (hence TVD, no new extrema) for ``cfl <= 1``.
+
+    Parameters
+    ----------
+    cfl : float
+        ``0 < cfl <= 1`` (default 0.9).
+    boundary, inflow, max_steps
+        See :class:`FiniteVolume`.
+    """
+
+    name: ClassVar[str] = "godunov"
+    order: ClassVar[float] = 1
+    ghosts: ClassVar[int] = 1
+
+    @property
+    def cfl_limit(self) -> float:
+        """1: a Riemann wave crosses at most one cell per step."""
+        return 1.0
+
+    @property
+    def stepper(self) -> TimeStepper:
+        """Forward Euler."""
+        return TIME_STEPPERS["euler"]
+
+    def interfaces(self, ext: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(ext[:-1], ext[1:])``: the neighbouring averages themselves."""
+        return ext[:-1], ext[1:]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Muscl(FiniteVolume):
+    """Second-order MUSCL scheme: limited linear states, exact Riemann flux, SSP-RK.
+
+    .. math::
+
+        q^L_{i+1/2} = u_i + \\tfrac12 \\sigma_i, \\quad
+        q^R_{i+1/2} = u_{i+1} - \\tfrac12 \\sigma_{i+1}, \\quad
+        \\sigma_i = \\mathrm{limiter}(u_i - u_{i-1},\\; u_{i+1} - u_i)
+
+    TVD (no new extrema) for ``cfl <= 1 / (1 + bound / 2)`` of the limiter (1/2 for
+    ``mc``, ``van_leer``, ``superbee``; 2/3 for ``minmod``), the SSP time steppers
+    keeping the forward-Euler bound. Second order in smooth monotone regions; the
+    limiters clip at smooth extrema (first order on a few cells there).
+
+    Parameters
+    ----------
+    limiter : str
+        A name in :data:`~continuum.fv.limiters.LIMITERS` (default ``"mc"``).
+    time_stepping : str
+        A name in :data:`~continuum.fv.stepping.TIME_STEPPERS` (default ``"ssp_rk2"``).
+    cfl : float
+        ``0 < cfl <= cfl_limit`` (default 0.45).
+    boundary, inflow, max_steps
+        See :class:`FiniteVolume`.
+    """
+
+    limiter: str = "mc"
+    time_stepping: str = "ssp_rk2"
+    cfl: float = 0.45
+
+    name: ClassVar[str] = "muscl"
+    order: ClassVar[float] = 2
+    ghosts: ClassVar[int] = 2
+
+    def __post_init__(self) -> None:
+        if self.limiter not in LIMITERS:
+            raise ValueError(_closest("limiter", self.limiter, LIMITERS))
+        if self.time_stepping not in TIME_STEPPERS:
+            raise ValueError(_closest("time_stepping", self.time_stepping, TIME_STEPPERS))
+        super().__post_init__()
+
+    @property
+    def cfl_limit(self) -> float:
+        """``1 / (1 + bound / 2)`` of the limiter (forward-Euler TVD bound, SSP kept)."""
+        return 1.0 / (1.0 + 0.5 * LIMITERS[self.limiter].bound)
+
+    @property
+    def stepper(self) -> TimeStepper:
+        """The table named by ``time_stepping``."""
+        return TIME_STEPPERS[self.time_stepping]
+
+    def describe(self) -> str:
+        """``muscl (limiter=..., time_stepping=...)``."""
+        return f"muscl (limiter={self.limiter!r}, time_stepping={self.time_stepping!r})"
+
+    def interfaces(self, ext: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Limited states at the n + 1 interfaces from ``ext`` (two ghosts per side)."""
+        d = np.diff(ext)
+        half = 0.5 * LIMITERS[self.limiter](d[:-1], d[1:])  # cells 1 .. n+2 of ext
+        ql = ext[1:-2] + half[:-1]
+        qr = ext[2:-1] - half[1:]
+        return ql, qr

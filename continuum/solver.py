@@ -1,0 +1,126 @@
+"""The interface every continuum solver implements, and the checks of its inputs.
+
+One solver is one frozen keyword-only dataclass of its options (``Muscl(limiter="mc")``)
+registered by name in :data:`continuum.solve.SOLVERS`. :meth:`Solver.run` validates the
+problem (flux, profile, grid, times), checks the optional imports, times the call and
+wraps the arrays into a :class:`~continuum.field.ContinuumField` with its provenance, so
+a method only computes.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import time as _time
+from abc import ABC, abstractmethod
+from dataclasses import asdict
+from typing import ClassVar
+
+import numpy as np
+
+from .field import ContinuumField, FieldStats
+from .flux import CappedFlux, Flux
+from .profiles import Profile
+
+__all__ = ["Outcome", "Solver", "as_times", "flux_meta"]
+
+
+def as_times(times: object) -> np.ndarray:
+    """Validate snapshot times: 1-D, finite, ``>= 0``, strictly increasing, non-empty."""
+    t = np.atleast_1d(np.asarray(times, dtype=float))
+    if t.ndim != 1 or t.size == 0:
+        raise ValueError(f"`times` must be a non-empty 1-D sequence, got shape {t.shape}")
+    if not np.all(np.isfinite(t)) or np.any(t < 0.0):
+        raise ValueError(f"`times` must be finite with 0 <= T < inf, got {t.tolist()!r}")
+    if np.any(np.diff(t) <= 0.0):
+        raise ValueError(f"`times` must be strictly increasing, got {t.tolist()!r}")
+    return t
+
+
+def flux_meta(flux: Flux | CappedFlux) -> dict:
+    """The plain numbers of a flux: ``p``, ``delta0``, ``direction`` (and a cap ``level``)."""
+    meta = {"p": flux.p, "delta0": flux.delta0, "direction": flux.direction}
+    if isinstance(flux, CappedFlux):
+        meta["level"] = flux.level
+    return meta
+
+
+class Outcome:
+    """What :meth:`Solver._solve` returns: the strain and the counters (internal)."""
+
+    __slots__ = ("max_cfl", "rhs_evaluations", "steps", "strain")
+
+    def __init__(self, strain: np.ndarray, *, steps: int = 0, max_cfl: float | None = None,
+                 rhs_evaluations: int = 0):
+        self.strain, self.steps, self.max_cfl = strain, steps, max_cfl
+        self.rhs_evaluations = rhs_evaluations
+
+
+class Solver(ABC):
+    """Base of the continuum solvers.
+
+    A new method is a frozen keyword-only dataclass subclass that
+
+    1. sets the class attributes ``name`` (registry name, snake_case), ``order``
+       (declared order of accuracy; ``math.inf`` for exact methods) and ``requires``
+       (top-level modules it imports lazily, e.g. ``("clawpack",)``);
+    2. validates its options in ``__post_init__`` (ValueError naming the option);
+    3. implements ``_solve(flux, profile, grid, times) -> Outcome`` with ``strain`` of
+       shape ``(len(times), grid.cells)``, raising the typed errors of
+       :mod:`continuum.errors` on failure; ``values`` says what the strain holds.
+
+    :meth:`run` does the rest (input checks, timing, provenance).
+    """
+
+    name: ClassVar[str]
+    order: ClassVar[float]
+    requires: ClassVar[tuple[str, ...]] = ()
+    values: ClassVar[str] = "averages"
+
+    @abstractmethod
+    def _solve(self, flux, profile: Profile, grid, times: np.ndarray) -> Outcome: ...
+
+    def options(self) -> dict:
+        """The options of this solver as a plain dict (its dataclass fields)."""
+        return asdict(self)  # type: ignore[call-overload]
+
+    def run(self, flux: Flux | CappedFlux, profile: Profile, grid,
+            times: np.ndarray) -> ContinuumField:
+        """Solve ``Y_T + f(Y)_X = 0`` from ``profile`` on ``grid`` and store ``times``.
+
+        Parameters
+        ----------
+        flux : Flux or CappedFlux
+        profile : Profile
+            Initial data ``Y0 >= -delta0``.
+        grid : Grid
+        times : array_like, shape (n_t,)
+            Strictly increasing snapshot times ``T >= 0``.
+
+        Returns
+        -------
+        ContinuumField
+            ``strain`` of shape ``(n_t, grid.cells)``.
+        """
+        from .fv.grid import Grid  # continuum.fv imports this module
+
+        if not isinstance(flux, Flux | CappedFlux):
+            raise TypeError(f"`flux` must be a Flux or CappedFlux, got {type(flux).__name__}")
+        if not isinstance(profile, Profile):
+            raise TypeError(f"`profile` must be a Profile, got {type(profile).__name__}")
+        if not isinstance(grid, Grid):
+            raise TypeError(f"`grid` must be a Grid, got {type(grid).__name__}")
+        times = as_times(times)
+        missing = [m for m in self.requires if importlib.util.find_spec(m) is None]
+        if missing:
+            raise ModuleNotFoundError(
+                f"method {self.name!r} needs the optional module(s) {missing}; install them"
+            )
+        t0 = _time.perf_counter()
+        out = self._solve(flux, profile, grid, times)
+        wall = _time.perf_counter() - t0
+        stats = FieldStats(steps=out.steps, cells=grid.cells, max_cfl=out.max_cfl,
+                           wall_seconds=wall, rhs_evaluations=out.rhs_evaluations)
+        meta = {"method": self.name, "options": self.options(), "flux": flux_meta(flux),
+                "grid": grid.to_dict(), "profile": repr(profile), "values": self.values}
+        return ContinuumField(t=times, x=grid.centers, strain=out.strain, stats=stats,
+                              meta=meta)
