@@ -1,7 +1,7 @@
-"""Slope limiters of the MUSCL reconstruction, as functions in one table.
+"""Slope limiters of the MUSCL reconstruction, as scalar functions in one table.
 
 A limiter maps the backward and forward differences ``a = u_i - u_{i-1}`` and
-``b = u_{i+1} - u_i`` of each cell to a limited slope ``sigma_i`` (per cell, not per
+``b = u_{i+1} - u_i`` of a cell to its limited slope ``sigma_i`` (per cell, not per
 ``dx``); the reconstructed interface states are ``u_i -+ sigma_i / 2``. In Sweby's form
 ``sigma = phi(r) a`` with ``r = b / a``. All four are symmetric
 (``sigma(a, b) = sigma(b, a)``), zero at extrema (``a b <= 0``) and TVD:
@@ -13,60 +13,95 @@ forward-Euler TVD time-step limit of the scheme,
     \\nu = \\frac{\\Delta t \\max|f'|}{\\Delta x} \\le \\frac{1}{1 + \\mathrm{bound}/2},
 
 (1/2 for ``mc``, ``van_leer``, ``superbee``; 2/3 for ``minmod``). A new limiter is a
-vectorized function registered with :func:`register` and its ``bound``.
+scalar function of ``(a, b)`` decorated with :func:`register` and its ``bound``; it is
+compiled (numba) and inlined into the reconstruction loop.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
-__all__ = ["LIMITERS", "mc", "minmod", "register", "superbee", "van_leer"]
+__all__ = ["LIMITERS", "Limiter", "mc", "minmod", "register", "superbee", "van_leer"]
 
-#: Limiter name -> function ``(a, b) -> sigma``; each function has a ``bound`` attribute.
-LIMITERS: dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {}
+
+@dataclass(frozen=True, kw_only=True)
+class Limiter:
+    """A registered slope limiter.
+
+    Attributes
+    ----------
+    name : str
+        Registry name (the function's name).
+    bound : float
+        Sweby bound: ``phi(r) <= bound`` and ``phi(r) / r <= bound``.
+    slope : callable
+        The compiled scalar function ``(a, b) -> sigma``.
+    """
+
+    name: str
+    bound: float
+    slope: Callable[[float, float], float]
+
+    def __call__(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Limited slopes of arrays ``a`` and ``b`` (broadcast), elementwise in Python.
+
+        A reference evaluation (the pure-Python source of ``slope``, about 1 us per
+        element), for tests and plots; the schemes inline the compiled ``slope``.
+        """
+        return np.vectorize(self.slope.py_func, otypes=[float])(a, b)
+
+
+#: Limiter name -> :class:`Limiter`.
+LIMITERS: dict[str, Limiter] = {}
 
 
 def register(bound: float):
-    """Decorator: add a limiter to :data:`LIMITERS` under its function name."""
+    """Decorator: compile a scalar limiter ``(a, b) -> sigma`` and add it to :data:`LIMITERS`."""
 
-    def deco(fn):
-        fn.bound = float(bound)
-        LIMITERS[fn.__name__] = fn
-        return fn
+    def deco(fn) -> Limiter:
+        lim = Limiter(name=fn.__name__, bound=float(bound),
+                      slope=nb.njit(cache=True, error_model="numpy")(fn))
+        LIMITERS[lim.name] = lim
+        return lim
 
     return deco
 
 
-def _sign(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``sign(a)`` where ``a`` and ``b`` have the same strict sign, else 0."""
-    return 0.5 * (np.sign(a) + np.sign(b))
-
-
 @register(bound=1.0)
-def minmod(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def minmod(a: float, b: float) -> float:
     """``minmod(a, b)``: the smaller difference (``phi = max(0, min(1, r))``)."""
-    return _sign(a, b) * np.minimum(np.abs(a), np.abs(b))
+    if a * b <= 0.0:
+        return 0.0
+    return a if abs(a) <= abs(b) else b
 
 
 @register(bound=2.0)
-def mc(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def mc(a: float, b: float) -> float:
     """Monotonized central: ``minmod(2a, (a + b)/2, 2b)`` (van Leer 1977)."""
-    return _sign(a, b) * np.minimum(np.minimum(2.0 * np.abs(a), 2.0 * np.abs(b)),
-                                    0.5 * np.abs(a + b))
+    if a * b <= 0.0:
+        return 0.0
+    m = min(2.0 * abs(a), 2.0 * abs(b), 0.5 * abs(a + b))
+    return m if a > 0.0 else -m
 
 
 @register(bound=2.0)
-def van_leer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def van_leer(a: float, b: float) -> float:
     """Harmonic mean ``2 a b / (a + b)`` where ``a b > 0``, else 0 (``phi = 2r/(1+r)``)."""
     ab = a * b
-    s = a + b
-    return np.divide(2.0 * ab, s, out=np.zeros_like(ab), where=ab > 0.0)
+    if ab <= 0.0:
+        return 0.0
+    return 2.0 * ab / (a + b)
 
 
 @register(bound=2.0)
-def superbee(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def superbee(a: float, b: float) -> float:
     """Roe's superbee: ``maxmod(minmod(2a, b), minmod(a, 2b))``."""
-    aa, bb = np.abs(a), np.abs(b)
-    return _sign(a, b) * np.maximum(np.minimum(2.0 * aa, bb), np.minimum(aa, 2.0 * bb))
+    if a * b <= 0.0:
+        return 0.0
+    aa, bb = abs(a), abs(b)
+    m = max(min(2.0 * aa, bb), min(aa, 2.0 * bb))
+    return m if a > 0.0 else -m

@@ -9,9 +9,10 @@ Both update cell averages by
 
 with the exact Godunov flux of :func:`~continuum.riemann.osher_flux` at every interface
 (``min f`` over ``[qL, qR]`` or ``max f`` over ``[qR, qL]``; for this monotone flux it
-upwinds in either direction, and stays exact where the base is clipped). A scheme is its
-reconstruction of the interface states (piecewise constant for :class:`Godunov`,
-limited piecewise linear for :class:`Muscl`) plus a time stepper of
+upwinds in either direction, and stays exact where the base is clipped), evaluated in
+the compiled loop of :mod:`~continuum.fv._kernels` on ``f`` values computed by numpy.
+A scheme is its reconstruction of the interface states (piecewise constant for
+:class:`Godunov`, limited piecewise linear for :class:`Muscl`) plus a time stepper of
 :mod:`~continuum.fv.stepping`; :func:`march` is the only loop. The step is CFL-adaptive,
 ``dt = cfl dx / max|f'(u)|`` (the largest speed over the current range of ``u``, exact
 because ``|f'|`` is monotone), and lands exactly on each requested time.
@@ -31,8 +32,8 @@ import numpy as np
 
 from .._checks import finite, positive
 from ..errors import CFLError, ContinuumError, IncompleteRunError, NonFiniteError
-from ..riemann import osher_flux
 from ..solver import Outcome, Solver
+from . import _kernels as K
 from .grid import Grid
 from .limiters import LIMITERS
 from .stepping import TIME_STEPPERS, TimeStepper
@@ -123,8 +124,21 @@ class FiniteVolume(Solver):
         """A short human name of the scheme and its options."""
         return self.name
 
-    def interfaces(self, ext: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Interface states ``(qL, qR)``, each shape (n + 1,), from ``ext`` (n + 2 ghosts)."""
+    def buffer(self, n: int) -> np.ndarray | None:
+        """Scratch space of :meth:`interfaces` for ``n`` cells (None if it needs none)."""
+        return None
+
+    def interfaces(self, ext: np.ndarray, buf: np.ndarray | None) -> np.ndarray:
+        """The array ``q`` of all interface states, built from ``ext`` (n + 2 ghosts).
+
+        ``flux.f`` is evaluated once on ``q``; :meth:`sides` splits ``q`` (and ``f(q)``)
+        into the left and right states of the n + 1 interfaces.
+        """
+        raise NotImplementedError  # pragma: no cover - abstract
+
+    @staticmethod
+    def sides(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(left, right)`` views of ``a``, each shape (n + 1,)."""
         raise NotImplementedError  # pragma: no cover - abstract
 
     # -- the solver interface --------------------------------------------------------
@@ -165,6 +179,11 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
           times: np.ndarray) -> Outcome:
     """The shared time loop of every finite-volume scheme.
 
+    Per stage: ghost cells, the scheme's interface states, ``flux.f`` on all of them at
+    once (numpy), then the Osher flux, its difference and the Shu-Osher combination in
+    one compiled pass (:func:`~continuum.fv._kernels.osher_stage`), which also returns
+    the range of the new states and counts the non-finite ones.
+
     Parameters
     ----------
     scheme : FiniteVolume
@@ -199,30 +218,20 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
     upstream_left = flux.direction > 0
     inflow = scheme.inflow
     u = np.array(u0, dtype=float)
+    if not np.all(np.isfinite(u)):
+        raise NonFiniteError(f"{scheme.name}: the initial cell averages are not all finite")
     ext = np.empty(n + 2 * g)
+    buf = scheme.buffer(n)
     prev = np.empty(n)
     out = np.empty((times.size, n))
     floor = -flux.delta0
     scale = max(float(np.abs(u).max()), flux.delta0, abs(inflow or 0.0))
     tol = CONTACT_TOL * scale
+    lo, hi = float(u.min()), float(u.max())
     t, steps, max_cfl = 0.0, 0, 0.0
-
-    def flux_difference(v: np.ndarray) -> np.ndarray:
-        _fill(ext, v, g, scheme.boundary, upstream_left, inflow)
-        ql, qr = scheme.interfaces(ext)
-        face = osher_flux(flux, ql, qr)
-        return face[1:] - face[:-1]
-
     with np.errstate(over="ignore", invalid="ignore"):
         for k, target in enumerate(times):
             while t < target:
-                lo, hi = float(u.min()), float(u.max())
-                if not (math.isfinite(lo) and math.isfinite(hi)):
-                    bad = int(np.count_nonzero(~np.isfinite(u)))
-                    raise NonFiniteError(
-                        f"{scheme.name}: {bad} non-finite cells at T = {t:.10g} after "
-                        f"{steps} steps; the flux returned non-finite values"
-                    )
                 if lo < floor - tol:
                     raise ContactLossError(
                         f"{scheme.name}: a state fell to {lo!r} < -delta0 = {floor!r} at "
@@ -254,21 +263,19 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
                 if len(weights) > 1:
                     prev[:] = u
                 for w in weights:
-                    d = flux_difference(u)
-                    if w == 0.0:
-                        u -= lam * d
-                    else:
-                        u *= 1.0 - w
-                        u -= ((1.0 - w) * lam) * d
-                        u += w * prev
+                    _fill(ext, u, g, scheme.boundary, upstream_left, inflow)
+                    q = scheme.interfaces(ext, buf)
+                    ql, qr = scheme.sides(q)
+                    fl, fr = scheme.sides(flux.f(q))
+                    lo, hi, bad = K.osher_stage(u, prev, ql, qr, fl, fr, lam, w)
+                    if bad:
+                        raise NonFiniteError(
+                            f"{scheme.name}: {bad} non-finite cells at T = {t_new:.10g} "
+                            f"(step {steps + 1}); the flux returned non-finite values"
+                        )
                 steps += 1
                 t = t_new
             out[k] = u
-        if not np.all(np.isfinite(u)):
-            raise NonFiniteError(
-                f"{scheme.name}: {int(np.count_nonzero(~np.isfinite(u)))} non-finite cells "
-                f"at the final T = {t:.10g}"
-            )
     return Outcome(out, steps=steps, max_cfl=max_cfl,
                    rhs_evaluations=steps * len(weights))
 
@@ -306,9 +313,14 @@ class Godunov(FiniteVolume):
         """Forward Euler."""
         return TIME_STEPPERS["euler"]
 
-    def interfaces(self, ext: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(ext[:-1], ext[1:])``: the neighbouring averages themselves."""
-        return ext[:-1], ext[1:]
+    def interfaces(self, ext: np.ndarray, buf: None) -> np.ndarray:
+        """``ext`` itself: the states at an interface are its two neighbouring averages."""
+        return ext
+
+    @staticmethod
+    def sides(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(a[:-1], a[1:])``: left and right of each of the n + 1 interfaces."""
+        return a[:-1], a[1:]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -367,10 +379,16 @@ class Muscl(FiniteVolume):
         """``muscl (limiter=..., time_stepping=...)``."""
         return f"muscl (limiter={self.limiter!r}, time_stepping={self.time_stepping!r})"
 
-    def interfaces(self, ext: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def buffer(self, n: int) -> np.ndarray:
+        """Interface states ``[qL; qR]``, shape (2, n + 1)."""
+        return np.empty((2, n + 1))
+
+    def interfaces(self, ext: np.ndarray, buf: np.ndarray) -> np.ndarray:
         """Limited states at the n + 1 interfaces from ``ext`` (two ghosts per side)."""
-        d = np.diff(ext)
-        half = 0.5 * LIMITERS[self.limiter](d[:-1], d[1:])  # cells 1 .. n+2 of ext
-        ql = ext[1:-2] + half[:-1]
-        qr = ext[2:-1] - half[1:]
-        return ql, qr
+        K.muscl_states(LIMITERS[self.limiter].slope, ext, buf)
+        return buf
+
+    @staticmethod
+    def sides(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(a[0], a[1])``: the rows ``qL`` and ``qR`` (or their fluxes)."""
+        return a[0], a[1]

@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from continuum import LIMITERS, TIME_STEPPERS
+from continuum import LIMITERS, TIME_STEPPERS, Flux, osher_flux
 from continuum.fv import TimeStepper
+from continuum.fv import _kernels as K
 
 R = np.concatenate([-np.logspace(-3, 3, 50), [0.0], np.logspace(-6, 6, 400)])
 
@@ -36,7 +37,32 @@ def test_limiter_lies_in_the_tvd_region_of_its_bound(name):
 
 def test_limiter_registry_names_are_function_names():
     assert set(LIMITERS) == {"minmod", "mc", "van_leer", "superbee"}
-    assert all(fn.__name__ == name for name, fn in LIMITERS.items())
+    assert all(lim.name == name and lim.slope(1.0, 1.0) == 1.0 for name, lim in LIMITERS.items())
+
+
+def test_osher_kernel_equals_osher_flux_bitwise():
+    """The compiled stage uses the formula of continuum.riemann.osher_flux, exactly."""
+    rng = np.random.default_rng(7)
+    for flux in (Flux(p=1.5, delta0=0.01), Flux(p=0.5, delta0=0.01, direction=-1)):
+        ql = rng.uniform(-0.02, 0.02, 1000)  # includes clipped states below -delta0
+        qr = np.where(rng.random(1000) < 0.1, ql, rng.uniform(-0.02, 0.02, 1000))
+        faces = K.osher_faces(ql, qr, flux.f(ql), flux.f(qr))
+        np.testing.assert_array_equal(faces, osher_flux(flux, ql, qr))
+    bad = K.osher_faces(np.zeros(3), np.ones(3), np.array([np.nan, 0.0, np.inf]),
+                        np.array([1.0, np.nan, 1.0]))
+    assert np.all(np.isnan(bad))
+
+
+@pytest.mark.parametrize("name", sorted(LIMITERS))
+def test_muscl_states_kernel_matches_the_numpy_reconstruction(name):
+    rng = np.random.default_rng(3)
+    ext = np.cumsum(rng.normal(size=54))
+    q = np.empty((2, 51))
+    K.muscl_states(LIMITERS[name].slope, ext, q)
+    d = np.diff(ext)
+    half = 0.5 * LIMITERS[name](d[:-1], d[1:])
+    np.testing.assert_array_equal(q[0], ext[1:-2] + half[:-1])
+    np.testing.assert_array_equal(q[1], ext[2:-1] - half[1:])
 
 
 @pytest.mark.parametrize("name", sorted(TIME_STEPPERS))
