@@ -32,13 +32,16 @@ import numpy as np
 
 from .._checks import finite, positive
 from ..errors import CFLError, ContinuumError, IncompleteRunError, NonFiniteError
+from ..flux import Flux
 from ..solver import Outcome, Solver
 from . import _kernels as K
 from .grid import Grid
 from .limiters import LIMITERS
 from .stepping import TIME_STEPPERS, TimeStepper
 
-__all__ = ["BOUNDARIES", "ContactLossError", "FiniteVolume", "Godunov", "Muscl", "march"]
+__all__ = [
+    "BOUNDARIES", "ContactLossError", "FiniteVolume", "Godunov", "Muscl", "flux_values", "march",
+]
 
 #: Boundary conditions of the finite-volume schemes.
 BOUNDARIES = ("outflow", "periodic", "inflow")
@@ -175,6 +178,24 @@ def _fill(ext: np.ndarray, u: np.ndarray, g: int, boundary: str, upstream_left: 
             ext[-g:] = inflow
 
 
+def flux_values(flux, q: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``flux.f(q)`` written into ``out`` (same shape as ``q``).
+
+    For a plain :class:`~continuum.flux.Flux` the expression of ``Flux.f``,
+    ``(direction alpha) [delta0 + q]_+^c``, is evaluated in place (no temporaries: half
+    the time of ``flux.f`` on 2e5 states); the result is bitwise that of ``flux.f``
+    (tested). Any other flux goes through its own ``f``.
+    """
+    if type(flux) is Flux:
+        np.add(q, flux.delta0, out=out)
+        np.maximum(out, 0.0, out=out)
+        np.power(out, flux.c, out=out)
+        out *= flux.direction * flux.alpha
+    else:
+        out[...] = flux.f(q)
+    return out
+
+
 def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
           times: np.ndarray) -> Outcome:
     """The shared time loop of every finite-volume scheme.
@@ -189,7 +210,7 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
     scheme : FiniteVolume
         Reconstruction, time stepper, CFL number, boundary, step cap.
     flux : Flux or CappedFlux
-        Anything with ``f``, ``speed_range``, ``delta0`` and ``direction``.
+        Anything with ``f``, a monotone ``|df|``, ``delta0`` and ``direction``.
     u0 : ndarray, shape (n,)
         Initial cell averages.
     dx : float
@@ -222,6 +243,7 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
         raise NonFiniteError(f"{scheme.name}: the initial cell averages are not all finite")
     ext = np.empty(n + 2 * g)
     buf = scheme.buffer(n)
+    fq = np.empty(ext.shape if buf is None else buf.shape)
     prev = np.empty(n)
     out = np.empty((times.size, n))
     floor = -flux.delta0
@@ -245,8 +267,7 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
                     )
                 if inflow is not None:
                     lo, hi = min(lo, inflow), max(hi, inflow)
-                s_lo, s_hi = flux.speed_range(lo, hi)
-                speed = max(abs(s_lo), abs(s_hi))
+                speed = float(np.abs(flux.df(np.array((lo, hi)))).max())  # |f'| monotone
                 if not math.isfinite(speed):
                     raise CFLError(
                         f"{scheme.name}: the characteristic speed of the states in "
@@ -266,7 +287,7 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
                     _fill(ext, u, g, scheme.boundary, upstream_left, inflow)
                     q = scheme.interfaces(ext, buf)
                     ql, qr = scheme.sides(q)
-                    fl, fr = scheme.sides(flux.f(q))
+                    fl, fr = scheme.sides(flux_values(flux, q, fq))
                     lo, hi, bad = K.osher_stage(u, prev, ql, qr, fl, fr, lam, w)
                     if bad:
                         raise NonFiniteError(

@@ -45,6 +45,8 @@ from continuum import (
     shocks,
     solve,
 )
+from continuum.flux import CappedFlux
+from continuum.fv.schemes import flux_values
 
 P, D0 = 1.5, 0.01
 PROFILE = Sech(a=0.01, b=0.3)
@@ -236,6 +238,15 @@ def test_fv_lands_exactly_on_each_requested_time():
     np.testing.assert_array_equal(field.strain[0], grid.averages(PROFILE))
     alone = solve(_flux(), PROFILE, grid, [1.2345678], method="muscl")
     np.testing.assert_array_equal(alone.strain[0], field.strain[1])
+
+
+@pytest.mark.parametrize(("p", "d0", "direction"), [(1.5, 0.01, 1), (0.5, 0.0, -1), (3.0, 0.0, 1)])
+def test_fv_flux_values_in_place_equal_flux_f_bitwise(p, d0, direction):
+    flux = Flux(p=p, delta0=d0, direction=direction)
+    q = np.random.default_rng(5).uniform(-0.02, 0.02, (2, 101))
+    np.testing.assert_array_equal(flux_values(flux, q, np.empty_like(q)), flux.f(q))
+    capped = CappedFlux(flux=flux, level=0.001)
+    np.testing.assert_array_equal(flux_values(capped, q, np.empty_like(q)), capped.f(q))
 
 
 # -- validation and typed errors --------------------------------------------------------
