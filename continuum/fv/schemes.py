@@ -25,14 +25,15 @@ right for ``-1``; zero gradient downstream).
 from __future__ import annotations
 
 import math
+from abc import abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from .._checks import finite, positive
+from .._checks import finite, optional_fraction, positive
 from ..errors import CFLError, ContinuumError, IncompleteRunError, NonFiniteError
-from ..flux import Flux
+from ..flux import CappedFlux, Flux
 from ..solver import Outcome, Solver
 from . import _kernels as K
 from .grid import Grid
@@ -67,9 +68,13 @@ def _closest(name: str, value: object, allowed) -> str:
 class FiniteVolume(Solver):
     """Options shared by the finite-volume schemes (abstract).
 
-    A scheme subclass sets ``name``, ``order``, ``ghosts`` (ghost cells per side),
-    implements :meth:`interfaces` and the properties :attr:`cfl_limit` and
-    :attr:`stepper`.
+    A scheme subclass
+
+    1. sets ``name``, ``order`` and ``ghosts`` (ghost cells per side);
+    2. implements the properties :attr:`cfl_limit` (its TVD Courant bound, checked at
+       construction) and :attr:`stepper` (a table of :data:`TIME_STEPPERS`);
+    3. implements :meth:`interfaces` (all interface states in one array, with scratch
+       space from :meth:`buffer`) and :meth:`sides` (its left and right views).
 
     Parameters
     ----------
@@ -82,12 +87,18 @@ class FiniteVolume(Solver):
     max_steps : int
         Time steps allowed before the run fails with
         :class:`~continuum.errors.IncompleteRunError`, ``1 <= max_steps``.
+    theta : float or None
+        ``0 < theta < 1``: solve the capped law of
+        :class:`~continuum.flux.CappedFlux` (flux linear below ``theta * amplitude``),
+        as the exact solvers do with the same ``theta``; needed for tail-dominated data
+        (``p < 1``, ``delta0 = 0``), whose speed is unbounded as ``Y -> 0``.
     """
 
     cfl: float = 0.9
     boundary: str = "outflow"
     inflow: float | None = None
     max_steps: int = MAX_STEPS
+    theta: float | None = None
 
     ghosts: ClassVar[int] = 1
 
@@ -111,17 +122,18 @@ class FiniteVolume(Solver):
         m = self.max_steps
         if isinstance(m, bool) or not isinstance(m, int | np.integer) or m < 1:
             raise ValueError(f"`max_steps` must be an integer with 1 <= max_steps, got {m!r}")
+        object.__setattr__(self, "theta", optional_fraction("theta", self.theta))
 
     # -- what a scheme defines -----------------------------------------------------
     @property
-    def cfl_limit(self) -> float:  # pragma: no cover - abstract
+    @abstractmethod
+    def cfl_limit(self) -> float:
         """Largest stable (TVD) Courant number."""
-        raise NotImplementedError
 
     @property
-    def stepper(self) -> TimeStepper:  # pragma: no cover - abstract
+    @abstractmethod
+    def stepper(self) -> TimeStepper:
         """The time-stepping table."""
-        raise NotImplementedError
 
     def describe(self) -> str:
         """A short human name of the scheme and its options."""
@@ -131,21 +143,23 @@ class FiniteVolume(Solver):
         """Scratch space of :meth:`interfaces` for ``n`` cells (None if it needs none)."""
         return None
 
+    @abstractmethod
     def interfaces(self, ext: np.ndarray, buf: np.ndarray | None) -> np.ndarray:
         """The array ``q`` of all interface states, built from ``ext`` (n + 2 ghosts).
 
         ``flux.f`` is evaluated once on ``q``; :meth:`sides` splits ``q`` (and ``f(q)``)
         into the left and right states of the n + 1 interfaces.
         """
-        raise NotImplementedError  # pragma: no cover - abstract
 
     @staticmethod
+    @abstractmethod
     def sides(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(left, right)`` views of ``a``, each shape (n + 1,)."""
-        raise NotImplementedError  # pragma: no cover - abstract
 
     # -- the solver interface --------------------------------------------------------
     def _solve(self, flux, profile, grid: Grid, times: np.ndarray) -> Outcome:
+        if self.theta is not None:
+            flux = CappedFlux(flux=flux, level=self.theta * profile.amplitude)
         u0 = grid.averages(profile)
         floor = -flux.delta0
         if float(u0.min()) < floor - CONTACT_TOL * max(float(np.abs(u0).max()), flux.delta0):

@@ -59,32 +59,36 @@ def _flux(direction=1, p=P, d0=D0):
 T_S = shock_time(_flux(), PROFILE).time
 
 
+def _t_s(p):
+    return shock_time(_flux(p=p), PROFILE).time
+
+
 def _pre_grid(cells):
     return Grid(x_min=-80.0, x_max=70.0, cells=cells)
 
 
-def _post_grid(cells, direction=1):
-    lo, hi = -60.0, 60.0 + 2 * T_S * float(_flux().df(PROFILE.a))
+def _post_grid(cells, direction=1, p=P):
+    lo, hi = -60.0, 60.0 + 2 * _t_s(p) * float(np.max(_flux(p=p).df(np.array([0.0, 0.01]))))
     return Grid(x_min=lo, x_max=hi, cells=cells) if direction > 0 else Grid(
         x_min=-hi, x_max=-lo, cells=cells)
 
 
 @functools.cache
-def _run(method, cells, when, options=(), direction=1):
-    grid = _pre_grid(cells) if when == "pre" else _post_grid(cells, direction)
-    t = 0.5 * T_S if when == "pre" else 2.0 * T_S
-    return solve(_flux(direction), PROFILE, grid, [t], method=method, **dict(options))
+def _run(method, cells, when, options=(), direction=1, p=P):
+    grid = _pre_grid(cells) if when == "pre" else _post_grid(cells, direction, p)
+    t = (0.5 if when == "pre" else 2.0) * _t_s(p)
+    return solve(_flux(direction, p=p), PROFILE, grid, [t], method=method, **dict(options))
 
 
 @functools.cache
-def _exact(cells, when, direction=1):
+def _exact(cells, when, direction=1, p=P):
     method = "characteristics" if when == "pre" else "lax_oleinik"
-    return _run(method, cells, when, (), direction).strain[0]
+    return _run(method, cells, when, (), direction, p).strain[0]
 
 
-def _l1(method, cells, when, options=()):
-    field = _run(method, cells, when, options)
-    return float(np.sum(np.abs(field.strain[0] - _exact(cells, when))) * field.dx)
+def _l1(method, cells, when, options=(), p=P):
+    field = _run(method, cells, when, options, 1, p)
+    return float(np.sum(np.abs(field.strain[0] - _exact(cells, when, 1, p))) * field.dx)
 
 
 def _slope(cells, errors):
@@ -108,24 +112,27 @@ def test_fv_observed_order_before_the_shock_matches_the_declared_order(method, o
     assert all(o > SOLVERS[method].order - 0.3 for o in orders)
 
 
+@pytest.mark.parametrize("p", [1.5, 0.5], ids=["convex", "concave"])
 @pytest.mark.parametrize(("method", "options"), [("godunov", ()), ("muscl", (("limiter", "mc"),))])
-def test_fv_converges_at_first_order_after_the_shock(method, options):
+def test_fv_converges_at_first_order_after_the_shock(method, options, p):
+    """p = 1.5 breaks at the front of the pulse, p = 0.5 at its back."""
     cells = (400, 800, 1600, 3200)
-    errors = [_l1(method, n, "post", options) for n in cells]
+    errors = [_l1(method, n, "post", options, p) for n in cells]
     slope = _slope(cells, errors)
-    print(f"{method} after the shock: L1 {errors}, fitted order {slope:.3f}")
+    print(f"p={p} {method} after the shock: L1 {errors}, fitted order {slope:.3f}")
     assert slope > 0.7
     assert errors[-1] < 0.2 * errors[0]  # dx / 8
 
 
+@pytest.mark.parametrize("p", [1.5, 0.5], ids=["convex", "concave"])
 @pytest.mark.parametrize(("method", "options"), [("godunov", ()), ("muscl", (("limiter", "mc"),)),
                                                   ("muscl", (("limiter", "minmod"),))])
-def test_fv_shock_position_is_within_three_cells(method, options):
+def test_fv_shock_position_is_within_three_cells(method, options, p):
     cells = 1600
-    field = _run(method, cells, "post", options)
-    grid = _post_grid(cells)
-    t = 2.0 * T_S
-    found = shocks(_flux(), PROFILE, t, np.linspace(grid.x_min, grid.x_max, 2001))
+    field = _run(method, cells, "post", options, 1, p)
+    grid = _post_grid(cells, 1, p)
+    t = 2.0 * _t_s(p)
+    found = shocks(_flux(p=p), PROFILE, t, np.linspace(grid.x_min, grid.x_max, 2001))
     assert len(found) == 1
     mid = 0.5 * (found.left[0] + found.right[0])
     u, x = field.strain[0], grid.centers
@@ -249,6 +256,21 @@ def test_fv_flux_values_in_place_equal_flux_f_bitwise(p, d0, direction):
     np.testing.assert_array_equal(flux_values(capped, q, np.empty_like(q)), capped.f(q))
 
 
+def test_fv_theta_solves_the_capped_law_of_tail_dominated_data():
+    """p < 1, delta0 = 0: unbounded speed as Y -> 0; theta caps it as the exact solvers do."""
+    flux, theta = Flux(p=0.5, delta0=0.0), 0.1
+    t = 2.0 * shock_time(flux, PROFILE, theta=theta).time
+    cells = (350, 700, 1400)
+    errors = []
+    for n in cells:
+        grid = Grid(x_min=-60.0, x_max=60.0 + t * float(flux.df(theta * PROFILE.a)), cells=n)
+        field = solve(flux, PROFILE, grid, [t], method="godunov", theta=theta)
+        exact = solve(flux, PROFILE, grid, [t], method="lax_oleinik", theta=theta).strain[0]
+        errors.append(float(np.sum(np.abs(field.strain[0] - exact)) * grid.dx))
+    assert _slope(cells, errors) > 0.7
+    assert field.meta["options"]["theta"] == theta
+
+
 # -- validation and typed errors --------------------------------------------------------
 
 @pytest.mark.parametrize(
@@ -265,6 +287,7 @@ def test_fv_flux_values_in_place_equal_flux_f_bitwise(p, d0, direction):
         (Godunov, {"inflow": 0.01}, "`inflow`"),
         (Godunov, {"boundary": "inflow", "inflow": math.nan}, "`inflow`"),
         (Godunov, {"max_steps": 0}, "`max_steps`"),
+        (Muscl, {"theta": 1.0}, "`theta`"),
     ],
 )
 def test_fv_scheme_rejects_bad_options(cls, kwargs, match):
