@@ -24,6 +24,7 @@ right for ``-1``; zero gradient downstream).
 
 from __future__ import annotations
 
+import difflib
 import math
 from abc import abstractmethod
 from dataclasses import dataclass
@@ -57,8 +58,6 @@ class ContactLossError(ContinuumError):
 
 
 def _closest(name: str, value: object, allowed) -> str:
-    import difflib
-
     near = difflib.get_close_matches(str(value), list(allowed), n=1)
     hint = f"; did you mean {near[0]!r}?" if near else ""
     return f"`{name}` must be one of {tuple(allowed)}, got {value!r}{hint}"
@@ -122,6 +121,7 @@ class FiniteVolume(Solver):
         m = self.max_steps
         if isinstance(m, bool) or not isinstance(m, int | np.integer) or m < 1:
             raise ValueError(f"`max_steps` must be an integer with 1 <= max_steps, got {m!r}")
+        object.__setattr__(self, "max_steps", int(m))
         object.__setattr__(self, "theta", optional_fraction("theta", self.theta))
 
     # -- what a scheme defines -----------------------------------------------------

@@ -126,6 +126,15 @@ def test_solve_lax_oleinik_averages_conserve_mass_past_the_shock():
     np.testing.assert_allclose(before, chars, rtol=0, atol=1e-12 * PROFILE.a)
 
 
+def test_solve_exact_averages_with_theta_conserve_mass_of_the_capped_law():
+    flux, theta = Flux(p=0.5, delta0=0.0), 0.1
+    t_s = shock_time(flux, PROFILE, theta=theta).time
+    grid = Grid(x_min=-100.0, x_max=200.0, cells=600)
+    for method, t in (("characteristics", 0.8 * t_s), ("lax_oleinik", 3.0 * t_s)):
+        field = solve(flux, PROFILE, grid, [t], method=method, theta=theta)
+        assert field.mass()[0] == pytest.approx(PROFILE.mass(), rel=1e-10)
+
+
 def test_solve_lax_oleinik_averages_riemann_data():
     """A fan and a shock from jumps: the averages follow from the same potential."""
     grid = Grid(x_min=-10.0, x_max=30.0, cells=40)
