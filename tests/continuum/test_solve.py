@@ -29,10 +29,12 @@ FLUX = Flux(p=1.5, delta0=0.01)
 PROFILE = Sech(a=0.01, b=0.3)
 T_S = shock_time(FLUX, PROFILE).time
 GRID = Grid(x_min=-60.0, x_max=90.0, cells=300)
+#: The methods without optional imports (ours); the comparators are tested on their own.
+OWN = [name for name, cls in SOLVERS.items() if not cls.requires]
 
 
 def test_solvers_registry_lists_every_method_with_its_attributes():
-    assert list(SOLVERS) == ["characteristics", "lax_oleinik", "godunov", "muscl"]
+    assert OWN == ["characteristics", "lax_oleinik", "godunov", "muscl"]
     for name, cls in SOLVERS.items():
         assert cls.name == name and issubclass(cls, Solver)
         assert cls.order >= 1 and isinstance(cls.requires, tuple)
@@ -40,7 +42,7 @@ def test_solvers_registry_lists_every_method_with_its_attributes():
     assert math.isinf(SOLVERS["lax_oleinik"].order)
 
 
-@pytest.mark.parametrize("method", list(SOLVERS))
+@pytest.mark.parametrize("method", OWN)
 def test_solve_returns_a_field_for_every_method(method):
     times = [0.0, 0.5 * T_S]
     field = solve(FLUX, PROFILE, GRID, times, method=method)
