@@ -240,10 +240,18 @@ class CappedFlux:
 
 
 def _rankine_hugoniot(flux, left, right) -> np.ndarray:
-    """``(f(l) - f(r)) / (l - r)``, and ``df(l)`` where ``l == r``, for any flux object."""
+    """``(f(l) - f(r)) / (l - r)``, and ``df(l)`` where ``l == r``, for any flux object.
+
+    For a convex or concave flux the speed lies between ``df(l)`` and ``df(r)`` (mean
+    value theorem); it is clipped to that interval, which removes the cancellation
+    noise of nearly equal states (a jump of 1e-19 between tail values of 1e-15 would
+    otherwise give an arbitrary speed and wreck a CFL estimate).
+    """
     left = np.asarray(left, dtype=float)
     right = np.asarray(right, dtype=float)
     jump = left - right
+    dl, dr = flux.df(left), flux.df(right)
     with np.errstate(divide="ignore", invalid="ignore"):
         sigma = (flux.f(left) - flux.f(right)) / jump
-    return np.where(jump == 0.0, flux.df(left), sigma)
+    sigma = np.clip(sigma, np.minimum(dl, dr), np.maximum(dl, dr))
+    return np.where(jump == 0.0, dl, sigma)

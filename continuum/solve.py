@@ -11,6 +11,7 @@ import difflib
 
 import numpy as np
 
+from .claw import Clawpack, SharpClaw
 from .exact import Characteristics, LaxOleinik
 from .field import ContinuumField
 from .flux import CappedFlux, Flux
@@ -23,7 +24,7 @@ __all__ = ["SOLVERS", "get_solver", "solve"]
 
 #: Method name -> solver class (each with ``name``, ``order``, ``requires``).
 SOLVERS: dict[str, type[Solver]] = {
-    cls.name: cls for cls in (Characteristics, LaxOleinik, Godunov, Muscl)
+    cls.name: cls for cls in (Characteristics, LaxOleinik, Godunov, Muscl, Clawpack, SharpClaw)
 }
 
 

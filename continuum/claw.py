@@ -1,0 +1,274 @@
+r"""Clawpack's PyClaw as a continuum solver: classic (Lax-Wendroff-LeVeque) and SharpClaw.
+
+PyClaw solves :math:`Y_T + f(Y)_X = 0` with a Riemann solver written here in
+vectorized Python for :math:`f = \pm\alpha(\delta_0 + Y)^c` (one wave: the jump, moving
+at the Rankine-Hugoniot speed; fluctuations split at the exact Godunov flux, so
+transonic rarefactions need no entropy fix).  For ``p = 3`` the problem maps exactly to
+Burgers, :math:`u = 2\alpha(\delta_0 + Y)`, and PyClaw's own Fortran ``burgers_1D``
+serves as an independent reference (:func:`run_pyclaw` with ``riemann="burgers"``).
+
+Guard rails around PyClaw's traps (SCIENCE.md section 5):
+
+* ``import clawpack.pyclaw`` writes ``pyclaw.log`` into the working directory: the
+  import skips PyClaw's logging configuration;
+* the step budget ``max_steps`` comes from the CFL estimate, and running out of it
+  raises :class:`IncompleteRunError` (PyClaw's bare ``Exception``);
+* every frame's time is checked against the requested time, and its values for
+  finiteness (a NaN wave speed passes PyClaw's CFL check);
+* a custom Python Riemann solver needs ``kernel_language = "Python"`` and
+  ``num_eqn``/``num_waves`` set by hand.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from .errors import CFLError, IncompleteRunError, NonFiniteError
+from .flux import Flux
+from .riemann import osher_flux
+from .solver import Outcome, Solver
+
+__all__ = ["ClawResult", "Clawpack", "SharpClaw", "load_pyclaw", "run_pyclaw"]
+
+_PYCLAW = None
+LIMITERS = {"none": 0, "minmod": 1, "superbee": 2, "van_leer": 3, "mc": 4}
+BOUNDARIES = ("outflow", "periodic")
+
+
+def load_pyclaw():
+    """Import ``clawpack.pyclaw`` without its logging configuration.
+
+    PyClaw's ``__init__`` runs ``logging.config.fileConfig``, which opens ``pyclaw.log``
+    in the working directory (and a syslog socket it never closes).  The call is
+    skipped for the import; PyClaw's loggers then fall back to the root logger.
+    """
+    global _PYCLAW
+    if _PYCLAW is None:
+        import logging.config
+        from unittest import mock
+
+        with mock.patch.object(logging.config, "fileConfig"):
+            from clawpack import pyclaw
+        _PYCLAW = pyclaw
+    return _PYCLAW
+
+
+def riemann_solver(flux: Flux):
+    """PyClaw's Python Riemann-solver callable for ``flux`` (one equation, one wave)."""
+
+    def rp(q_l, q_r, aux_l, aux_r, problem_data):
+        ql, qr = q_l[0], q_r[0]
+        fl, fr = flux.f(ql), flux.f(qr)
+        fstar = osher_flux(flux, ql, qr)
+        wave = (qr - ql)[None, None, :]
+        speed = flux.rankine_hugoniot(ql, qr)[None, :]
+        return wave, speed, (fstar - fl)[None, :], (fr - fstar)[None, :]
+
+    return rp
+
+
+@dataclass(frozen=True)
+class ClawResult:
+    """Frames of a PyClaw run: times, cell averages (n_t, n_x), and its cost."""
+
+    t: np.ndarray
+    strain: np.ndarray
+    steps: int
+    cfl_max: float
+    wall_seconds: float
+
+
+def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
+               kind="classic", order=2, limiter="mc", cfl=0.9, boundary="outflow",
+               riemann="python", max_steps=None) -> ClawResult:
+    """Run PyClaw from the cell averages ``q0`` and return the frames at ``times``.
+
+    Parameters
+    ----------
+    flux : Flux
+    q0 : ndarray, shape (n_x,)
+        Initial cell averages on ``n_x`` equal cells of ``[x_min, x_max]``.
+    times : sequence of float
+        Increasing output times ``>= 0``.
+    kind : {"classic", "sharpclaw"}
+        ``ClawSolver1D`` (order 1 or 2, TVD wave limiters) or ``SharpClawSolver1D``
+        (WENO5 with SSP-RK3).
+    order : {1, 2}
+        Classic solver only.
+    limiter : {"none", "minmod", "superbee", "van_leer", "mc"}
+        Classic solver's wave limiter.
+    cfl : float
+        Desired Courant number, ``0 < cfl <= 1`` (classic) or ``<= 0.5`` (sharpclaw).
+    boundary : {"outflow", "periodic"}
+    riemann : {"python", "burgers"}
+        Our Python solver for ``flux``, or PyClaw's Fortran ``burgers_1D`` on the mapped
+        variable ``u = 2 alpha (d0 + Y)`` (``p = 3`` only).
+    max_steps : int, optional
+        Step budget; default ten times the CFL estimate of the steps needed.
+    """
+    if kind not in ("classic", "sharpclaw"):
+        raise ValueError(f"`kind` = {kind!r} is unknown; allowed: 'classic', 'sharpclaw'")
+    if order not in (1, 2):
+        raise ValueError(f"`order` = {order!r} is out of range; allowed: 1, 2")
+    if limiter not in LIMITERS:
+        raise ValueError(f"`limiter` = {limiter!r} is unknown; allowed: {', '.join(LIMITERS)}")
+    cfl_limit = 1.0 if kind == "classic" else 0.5
+    if not 0 < cfl <= cfl_limit:
+        raise ValueError(f"`cfl` = {cfl!r} is out of range for {kind}; "
+                         f"allowed: 0 < cfl <= {cfl_limit}")
+    if boundary not in BOUNDARIES:
+        raise ValueError(f"`boundary` = {boundary!r} is unknown; allowed: {BOUNDARIES}")
+    if riemann == "burgers" and flux.p != 3:
+        raise ValueError(f"`riemann` = 'burgers' maps p = 3 only; got `p` = {flux.p!r}")
+    q0 = np.asarray(q0, dtype=float)
+    times = np.asarray(times, dtype=float)
+
+    pyclaw = load_pyclaw()
+    if riemann == "burgers":
+        from clawpack import riemann as rmod
+
+        rp, scale = rmod.burgers_1D, 2.0 * flux.alpha
+        q_init = scale * (flux.delta0 + q0) * flux.direction
+    elif riemann == "python":
+        rp, scale, q_init = riemann_solver(flux), 1.0, q0
+    else:
+        raise ValueError(f"`riemann` = {riemann!r} is unknown; allowed: 'python', 'burgers'")
+
+    if kind == "classic":
+        solver = pyclaw.ClawSolver1D(rp)
+        solver.order = order
+        solver.limiters = LIMITERS[limiter]
+        solver.cfl_max = 1.0
+    else:
+        solver = pyclaw.SharpClawSolver1D(rp)
+        solver.weno_order = 5
+        solver.cfl_max = 0.5 * 1.1
+    if riemann == "python":
+        solver.kernel_language = "Python"
+        solver.num_eqn, solver.num_waves, solver.fwave = 1, 1, False
+    solver.cfl_desired = cfl
+    bc = pyclaw.BC.periodic if boundary == "periodic" else pyclaw.BC.extrap
+    solver.bc_lower[0] = solver.bc_upper[0] = bc
+
+    x = pyclaw.Dimension(x_min, x_max, q0.size, name="x")
+    domain = pyclaw.Domain(x)
+    state = pyclaw.State(domain, 1)
+    state.problem_data["efix"] = True
+    state.q[0, :] = q_init
+    solution = pyclaw.Solution(state, domain)
+    dx = (x_max - x_min) / q0.size
+    speed = float(np.max(np.abs(flux.df(q0))))
+    if not math.isfinite(speed):
+        raise CFLError("the largest characteristic speed of the initial data is infinite "
+                       "(p < 1 at zero precompression); use a floor (theta) or d0 > 0")
+    budget = int(10 * (times[-1] * speed / (cfl * dx)) + 1000) if max_steps is None \
+        else int(max_steps)
+    solver.max_steps = budget
+    solver.dt_initial = cfl * dx / max(speed, 1e-12)
+    solver.dt_max = max(times[-1], 1.0)
+
+    frames, clock = [], 0.0
+    for t in times:
+        t0 = _time.perf_counter()
+        try:
+            if t > solution.t:
+                solver.evolve_to_time(solution, float(t))
+        except Exception as exc:  # PyClaw raises bare Exception: translate it
+            text = str(exc)
+            if "Maximum number of timesteps" in text:
+                raise IncompleteRunError(
+                    f"PyClaw stopped at T = {solution.t:.6g} before T = {t:.6g}: the step "
+                    f"budget max_steps = {budget} ran out; raise `max_steps`") from exc
+            if "CFL" in text:
+                raise CFLError(f"PyClaw: {text} (at T = {solution.t:.6g})") from exc
+            raise
+        clock += _time.perf_counter() - t0
+        if abs(solution.t - t) > 1e-9 * max(1.0, abs(t)):
+            raise IncompleteRunError(f"PyClaw's frame is at T = {solution.t!r}, "
+                                     f"not the requested T = {t!r}")
+        q = np.array(solution.state.q[0], dtype=float)
+        if not np.all(np.isfinite(q)):
+            bad = int(np.flatnonzero(~np.isfinite(q))[0])
+            raise NonFiniteError(f"PyClaw produced a non-finite value in cell {bad} "
+                                 f"by T = {t:.6g}; reduce `cfl` or refine the grid")
+        frames.append(q / scale * flux.direction - flux.delta0 if riemann == "burgers" else q)
+    return ClawResult(t=times.copy(), strain=np.array(frames),
+                      steps=int(solver.status["numsteps"]),
+                      cfl_max=float(solver.status["cflmax"]), wall_seconds=clock)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Clawpack(Solver):
+    """PyClaw's classic solver (``ClawSolver1D``) with our Python Riemann solver.
+
+    Parameters
+    ----------
+    scheme_order : {1, 2}
+        1: Godunov; 2: Lax-Wendroff-LeVeque with wave limiters (default).
+    limiter : {"mc", "minmod", "superbee", "van_leer", "none"}
+    cfl : float
+        Desired Courant number, ``0 < cfl <= 1`` (default 0.9).
+    boundary : {"outflow", "periodic"}
+    riemann : {"python", "burgers"}
+        ``"burgers"`` runs PyClaw's Fortran ``burgers_1D`` on ``u = 2 alpha (d0 + Y)``
+        (p = 3 only): an independent reference.
+    max_steps : int, optional
+        Step budget (default ten times the CFL estimate).
+    """
+
+    name: ClassVar[str] = "clawpack"
+    order: ClassVar[float] = 2
+    requires: ClassVar[tuple[str, ...]] = ("clawpack",)
+    kind: ClassVar[str] = "classic"
+
+    scheme_order: int = 2
+    limiter: str = "mc"
+    cfl: float = 0.9
+    boundary: str = "outflow"
+    riemann: str = "python"
+    max_steps: int | None = None
+
+    def __post_init__(self):
+        limit = 1.0 if self.kind == "classic" else 0.5
+        if not (isinstance(self.cfl, int | float) and 0 < self.cfl <= limit):
+            raise ValueError(f"`cfl` = {self.cfl!r} is out of range for {self.name}; "
+                             f"allowed: 0 < cfl <= {limit}")
+        if self.scheme_order not in (1, 2):
+            raise ValueError(f"`scheme_order` = {self.scheme_order!r}; allowed: 1, 2")
+        if self.limiter not in LIMITERS:
+            raise ValueError(f"`limiter` = {self.limiter!r} is unknown; allowed: "
+                             f"{', '.join(LIMITERS)}")
+        if self.boundary not in BOUNDARIES:
+            raise ValueError(f"`boundary` = {self.boundary!r} is unknown; allowed: "
+                             f"{', '.join(BOUNDARIES)}")
+        if self.riemann not in ("python", "burgers"):
+            raise ValueError(f"`riemann` = {self.riemann!r}; allowed: 'python', 'burgers'")
+
+    def _solve(self, flux, profile, grid, times) -> Outcome:
+        result = run_pyclaw(flux, profile.cell_averages(grid.edges), grid.x_min, grid.x_max,
+                            times, kind=self.kind, order=self.scheme_order,
+                            limiter=self.limiter, cfl=self.cfl, boundary=self.boundary,
+                            riemann=self.riemann, max_steps=self.max_steps)
+        return Outcome(result.strain, steps=result.steps, max_cfl=result.cfl_max,
+                       rhs_evaluations=result.steps * (1 if self.kind == "classic" else 3))
+
+
+@dataclass(frozen=True, kw_only=True)
+class SharpClaw(Clawpack):
+    """PyClaw's ``SharpClawSolver1D``: WENO5 reconstruction, SSP-RK3, ``cfl <= 0.5``.
+
+    ``scheme_order`` and ``limiter`` do not apply.  Observed L1 order on the sech pulse
+    before breaking: about 4.6 (WENO5-JS loses accuracy at smooth extrema, Henrick et
+    al. 2005), see tests/continuum/test_claw.py.
+    """
+
+    name: ClassVar[str] = "sharpclaw"
+    order: ClassVar[float] = 5
+    kind: ClassVar[str] = "sharpclaw"
+
+    cfl: float = 0.45
