@@ -188,3 +188,12 @@ def test_field_validates_its_shapes():
         ContinuumField(t=np.zeros(1), x=np.zeros(3), strain=np.zeros((1, 3)), stats={},
                        meta={})
     assert math.isnan(stats.cell_updates_per_second)
+
+
+@pytest.mark.parametrize("module", ["continuum.solve", "continuum.fv.grid"])
+def test_solve_docstring_examples_run(module):
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(module))
+    assert result.attempted > 0 and result.failed == 0
