@@ -255,7 +255,8 @@ class Clawpack(Solver):
                             limiter=self.limiter, cfl=self.cfl, boundary=self.boundary,
                             riemann=self.riemann, max_steps=self.max_steps)
         return Outcome(result.strain, steps=result.steps, max_cfl=result.cfl_max,
-                       rhs_evaluations=result.steps * (1 if self.kind == "classic" else 3))
+                       rhs_evaluations=result.steps * (1 if self.kind == "classic" else 3),
+                       compute_seconds=result.wall_seconds)
 
 
 @dataclass(frozen=True, kw_only=True)

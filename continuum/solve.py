@@ -17,6 +17,7 @@ from .field import ContinuumField
 from .flux import CappedFlux, Flux
 from .fv.grid import Grid
 from .fv.schemes import Godunov, Muscl
+from .mol import PyPDE
 from .profiles import Profile
 from .solver import Solver
 
@@ -24,7 +25,8 @@ __all__ = ["SOLVERS", "get_solver", "solve"]
 
 #: Method name -> solver class (each with ``name``, ``order``, ``requires``).
 SOLVERS: dict[str, type[Solver]] = {
-    cls.name: cls for cls in (Characteristics, LaxOleinik, Godunov, Muscl, Clawpack, SharpClaw)
+    cls.name: cls for cls in (
+        Characteristics, LaxOleinik, Godunov, Muscl, Clawpack, SharpClaw, PyPDE)
 }
 
 

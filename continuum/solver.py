@@ -47,12 +47,15 @@ def flux_meta(flux: Flux | CappedFlux) -> dict:
 class Outcome:
     """What :meth:`Solver._solve` returns: the strain and the counters (internal)."""
 
-    __slots__ = ("max_cfl", "rhs_evaluations", "steps", "strain")
+    __slots__ = ("compute_seconds", "max_cfl", "rhs_evaluations", "steps", "strain")
 
     def __init__(self, strain: np.ndarray, *, steps: int = 0, max_cfl: float | None = None,
-                 rhs_evaluations: int = 0):
+                 rhs_evaluations: int = 0, compute_seconds: float | None = None):
         self.strain, self.steps, self.max_cfl = strain, steps, max_cfl
         self.rhs_evaluations = rhs_evaluations
+        #: Seconds of the computation proper, when the method can tell them apart from
+        #: compilation (py-pde compiles every new stepper); else the whole call is timed.
+        self.compute_seconds = compute_seconds
 
 
 class Solver(ABC):
@@ -118,6 +121,8 @@ class Solver(ABC):
         t0 = _time.perf_counter()
         out = self._solve(flux, profile, grid, times)
         wall = _time.perf_counter() - t0
+        if out.compute_seconds is not None:
+            wall = out.compute_seconds
         stats = FieldStats(steps=out.steps, cells=grid.cells, max_cfl=out.max_cfl,
                            wall_seconds=wall, rhs_evaluations=out.rhs_evaluations)
         meta = {"method": self.name, "options": self.options(), "flux": flux_meta(flux),
