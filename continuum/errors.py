@@ -12,6 +12,7 @@ from __future__ import annotations
 __all__ = [
     "BreakingError",
     "CFLError",
+    "ContactLossError",
     "ContinuumError",
     "IncompleteRunError",
     "NonFiniteError",
@@ -53,3 +54,7 @@ class CFLError(ContinuumError):
 
 class IncompleteRunError(ContinuumError):
     """A time integration stopped before reaching its requested end time."""
+
+
+class ContactLossError(ContinuumError):
+    """A finite-volume state fell below contact loss, ``delta0 + Y < 0``."""

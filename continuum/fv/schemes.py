@@ -33,7 +33,7 @@ from typing import ClassVar
 import numpy as np
 
 from .._checks import finite, optional_fraction, positive
-from ..errors import CFLError, ContinuumError, IncompleteRunError, NonFiniteError
+from ..errors import CFLError, ContactLossError, IncompleteRunError, NonFiniteError
 from ..flux import CappedFlux, Flux
 from ..solver import Outcome, Solver
 from . import _kernels as K
@@ -51,10 +51,6 @@ BOUNDARIES = ("outflow", "periodic", "inflow")
 MAX_STEPS = 1_000_000
 #: States below ``-delta0`` by more than this (relative to the data's scale) are an error.
 CONTACT_TOL = 1e-12
-
-
-class ContactLossError(ContinuumError):
-    """A finite-volume state fell below contact loss, ``delta0 + Y < 0``."""
 
 
 def _closest(name: str, value: object, allowed) -> str:
