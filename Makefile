@@ -2,6 +2,9 @@
 # `make demo` and `make test` each do the whole set-up on a fresh machine, then run.
 # Set-up is skipped when already done (the stamp file records it).
 
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+
 PYTHON  ?= python3
 VENV    := .venv
 BIN     := $(VENV)/bin
@@ -34,6 +37,7 @@ bench: $(STAMP)
 	mkdir -p $(OUT)
 	$(BIN)/python -m lattice.bench --json | tee $(OUT)/bench-lattice.jsonl
 	$(BIN)/python -m continuum.bench | tee $(OUT)/bench-continuum.jsonl
+	$(BIN)/python -m continuum.fv.bench | tee $(OUT)/bench-fv.jsonl
 
 lint: $(STAMP)
 	$(BIN)/ruff check lattice continuum compare tests

@@ -1,7 +1,7 @@
 """The ``hertzshock`` command line: thin, it parses, calls the public API, writes files.
 
 Subcommands so far: ``shock-time`` (the predicted breaking time), ``methods`` (the
-registries), ``bench lattice|continuum`` and ``demo``.  Bad input gives one clear line
+registries), ``bench lattice|continuum|fv`` and ``demo``.  Bad input gives one clear line
 on stderr and exit code 2, never a traceback.
 """
 
@@ -12,12 +12,18 @@ import json
 import sys
 from collections.abc import Sequence
 
+BENCHES = {"lattice": "lattice.bench", "continuum": "continuum.bench",
+           "fv": "continuum.fv.bench"}
+
 
 def _methods(args) -> int:
+    from continuum.solve import SOLVERS
     from lattice import INTEGRATORS
 
     rows = [{"family": "lattice integrator", "name": name,
              "order": getattr(cls, "order", None)} for name, cls in INTEGRATORS.items()]
+    rows += [{"family": "continuum solver", "name": name, "order": cls.order}
+             for name, cls in SOLVERS.items()]
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
@@ -34,8 +40,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="predicted shock time T_s (see `hertzshock shock-time --help`)")
     m = sub.add_parser("methods", help="list the registered methods")
     m.add_argument("--json", action="store_true")
-    b = sub.add_parser("bench", add_help=False, help="benchmarks: bench lattice|continuum")
-    b.add_argument("target", choices=["lattice", "continuum"])
+    b = sub.add_parser("bench", add_help=False,
+                       help=f"benchmarks: bench {'|'.join(BENCHES)} (JSON lines)")
+    b.add_argument("target", choices=list(BENCHES))
     d = sub.add_parser("demo", add_help=False, help="the p = 1.5 space-time demo")
     del d
     if not argv:
@@ -47,12 +54,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             from continuum.shock_time.cli import main as shock_main
 
             return shock_main(rest)
-        if command == "bench" and rest and rest[0] in ("lattice", "continuum"):
-            if rest[0] == "lattice":
-                from lattice.bench import main as bench_main
-            else:
-                from continuum.bench import main as bench_main
-            return bench_main(rest[1:])
+        if command == "bench" and rest and rest[0] in BENCHES:
+            import importlib
+
+            return importlib.import_module(BENCHES[rest[0]]).main(rest[1:])
         if command == "demo":
             from .demo import main as demo_main
 

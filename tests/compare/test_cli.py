@@ -3,13 +3,14 @@
 import json
 
 from compare.cli import main
+from continuum.solve import SOLVERS
 from lattice import INTEGRATORS
 
 
-def test_cli_methods_lists_the_registry(capsys):
+def test_cli_methods_lists_the_registries(capsys):
     assert main(["methods", "--json"]) == 0
     names = {row["name"] for row in json.loads(capsys.readouterr().out)}
-    assert set(INTEGRATORS) <= names
+    assert set(INTEGRATORS) | set(SOLVERS) <= names
 
 
 def test_cli_shock_time_json(capsys):
