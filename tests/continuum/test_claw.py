@@ -136,3 +136,19 @@ def test_pyclaw_import_leaves_no_log_file(tmp_path):
     subprocess.run([sys.executable, "-W", "error", "-c", code], cwd=tmp_path, check=True,
                    capture_output=True)
     assert not (tmp_path / "pyclaw.log").exists()
+
+
+def test_godunov_agrees_with_fortran_burgers_first_order_for_p3():
+    # Both are the first-order Godunov scheme (upwind for this monotone flux); they may
+    # differ only through their time steps, far less than either differs from exact.
+    flux = Flux(p=3.0, delta0=0.01)
+    grid = Grid(cells=480, **WIDE)
+    t = 2.0 * shock_time(flux, PULSE).time
+    exact = solve(flux, PULSE, grid, [t], method="lax_oleinik").strain[-1]
+    ours = solve(flux, PULSE, grid, [t], method="godunov").strain[-1]
+    fortran = solve(flux, PULSE, grid, [t], method="clawpack", riemann="burgers",
+                    scheme_order=1).strain[-1]
+    l1 = lambda a, b: np.sum(np.abs(a - b)) * grid.dx  # noqa: E731
+    assert l1(ours, fortran) < 0.2 * l1(ours, exact)
+    muscl = solve(flux, PULSE, grid, [t], method="muscl").strain[-1]
+    assert l1(muscl, exact) < 0.5 * l1(ours, exact)  # second order pays off past the shock
