@@ -21,7 +21,7 @@ from .errors import (
 )
 from .field import ContinuumField, FieldStats
 from .flux import Flux
-from .fv import LIMITERS, TIME_STEPPERS, ContactLossError, Godunov, Grid, Muscl
+from .fv import LIMITERS, TIME_STEPPERS, ContactLossError, Godunov, Grid, Muscl, WavePropagation
 from .lax_oleinik import Shocks, lax_oleinik, shocks
 from .profiles import Custom, Profile, Sech, Step
 from .riemann import RiemannSolution, osher_flux, riemann
@@ -43,6 +43,7 @@ __all__ = [
     "IncompleteRunError",
     "LIMITERS",
     "Muscl",
+    "WavePropagation",
     "NonFiniteError",
     "Profile",
     "RiemannSolution",

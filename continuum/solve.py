@@ -16,7 +16,7 @@ from .exact import Characteristics, LaxOleinik
 from .field import ContinuumField
 from .flux import CappedFlux, Flux
 from .fv.grid import Grid
-from .fv.schemes import Godunov, Muscl
+from .fv.schemes import Godunov, Muscl, WavePropagation
 from .mol import PyPDE
 from .profiles import Profile
 from .solver import Solver
@@ -26,7 +26,8 @@ __all__ = ["SOLVERS", "get_solver", "solve"]
 #: Method name -> solver class (each with ``name``, ``order``, ``requires``).
 SOLVERS: dict[str, type[Solver]] = {
     cls.name: cls for cls in (
-        Characteristics, LaxOleinik, Godunov, Muscl, Clawpack, SharpClaw, PyPDE)
+        Characteristics, LaxOleinik, Godunov, Muscl, WavePropagation, Clawpack, SharpClaw,
+        PyPDE)
 }
 
 

@@ -1,13 +1,22 @@
 """Our own conservative finite-volume schemes for ``Y_T + f(Y)_X = 0``.
 
-:class:`Grid` (uniform cells), :class:`Godunov` and :class:`Muscl` (limiters in
-:data:`LIMITERS`, SSP Runge-Kutta tables in :data:`TIME_STEPPERS`), one shared loop
+:class:`Grid` (uniform cells), :class:`Godunov`, :class:`Muscl` (limiters in
+:data:`LIMITERS`, SSP Runge-Kutta tables in :data:`TIME_STEPPERS`) and
+:class:`WavePropagation` (LeVeque's limited Lax-Wendroff correction), one shared loop
 (:func:`march`). Normally reached through :func:`continuum.solve`.
 """
 
 from .grid import Grid
 from .limiters import LIMITERS
-from .schemes import BOUNDARIES, ContactLossError, FiniteVolume, Godunov, Muscl, march
+from .schemes import (
+    BOUNDARIES,
+    ContactLossError,
+    FiniteVolume,
+    Godunov,
+    Muscl,
+    WavePropagation,
+    march,
+)
 from .stepping import TIME_STEPPERS, TimeStepper
 
 __all__ = [
@@ -20,5 +29,6 @@ __all__ = [
     "Grid",
     "Muscl",
     "TimeStepper",
+    "WavePropagation",
     "march",
 ]

@@ -89,3 +89,45 @@ def osher_faces(ql: np.ndarray, qr: np.ndarray, fl: np.ndarray, fr: np.ndarray) 
     for j in range(ql.size):
         out[j] = _osher(ql[j], qr[j], fl[j], fr[j])
     return out
+
+
+@nb.njit(error_model="numpy")
+def wave_stage(slope, u: np.ndarray, ext: np.ndarray, fe: np.ndarray, lam: float,
+               smax: float, upwind: int):
+    """One step of LeVeque's high-resolution wave-propagation scheme, in place on ``u``.
+
+    At the interface ``j`` between ``ext[j + 1]`` and ``ext[j + 2]`` (two ghosts per
+    side): the jump ``W_j``, its speed ``s_j = (f_r - f_l) / W_j`` (``|s_j|`` capped at
+    ``smax``, the CFL speed: the quotient of nearly equal states is cancellation noise),
+    the Godunov flux plus the limited Lax-Wendroff correction
+
+    .. math::
+
+        F_j = F^{G}_j + \tfrac12 |s_j| (1 - \\lambda |s_j|)\\,
+        \\mathrm{limiter}(W_{j - \\mathrm{upwind}}, W_j),
+
+    ``upwind = +1`` for a right-moving flux (the upwind jump is ``W_{j-1}``), ``-1``
+    otherwise. Returns ``(lo, hi, bad)`` as :func:`osher_stage`.
+    """
+    n = u.size
+    lo, hi, bad = np.inf, -np.inf, 0
+    face = 0.0
+    for j in range(n + 1):
+        a, b = j + 1, j + 2
+        w = ext[b] - ext[a]
+        flux = _osher(ext[a], ext[b], fe[a], fe[b])
+        if w != 0.0:
+            s = abs((fe[b] - fe[a]) / w)
+            s = s if s < smax else smax
+            w_up = ext[a] - ext[a - 1] if upwind > 0 else ext[b + 1] - ext[b]
+            flux += 0.5 * s * (1.0 - lam * s) * slope(w_up, w)
+        if j > 0:
+            v = u[j - 1] - lam * (flux - face)
+            u[j - 1] = v
+            if v - v != 0.0:
+                bad += 1
+            else:
+                lo = min(lo, v)
+                hi = max(hi, v)
+        face = flux
+    return lo, hi, bad

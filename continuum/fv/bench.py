@@ -8,9 +8,9 @@
   1e4 and 1e5 cells, and of PyClaw's Fortran ``burgers_1D`` on the p = 3 map;
 * ``fv.equal_error``: for each method, the seconds needed to reach a relative L1 error
   of 1e-3 against the exact cell averages at ``T = T_s / 2`` (interpolated in log-log
-  along a refinement series), and the ratios the targets name: our ``muscl`` against
-  PyClaw's Fortran classic on p = 3, and our methods against PyClaw with the Python
-  Riemann solver on p = 1.5.
+  along a refinement series, NaN = not reached within 3200 cells), and the ratios the
+  targets name: our second-order schemes against PyClaw's Fortran classic on p = 3,
+  and our schemes against PyClaw with the Python Riemann solver on p = 1.5.
 
 All lines of one run are measured side by side in one process.
 """
@@ -36,6 +36,7 @@ CELLS = (1_000, 10_000, 100_000)
 METHODS = {
     "godunov": {},
     "muscl": {},
+    "wave_propagation": {},
     "clawpack": {},
     "sharpclaw": {},
     "pypde": {},
@@ -97,9 +98,11 @@ def equal_error(quick: bool) -> list[dict]:
     records, times = [], {}
     cases = [
         ("muscl", 3.0, "muscl", {}),
+        ("wave_propagation", 3.0, "wave_propagation", {}),
         ("clawpack_fortran_burgers", 3.0, "clawpack", {"riemann": "burgers"}),
         ("godunov", 1.5, "godunov", {}),
         ("muscl", 1.5, "muscl", {}),
+        ("wave_propagation", 1.5, "wave_propagation", {}),
         ("clawpack", 1.5, "clawpack", {}),
     ]
     for label, p, method, opts in cases:
@@ -110,17 +113,17 @@ def equal_error(quick: bool) -> list[dict]:
                         "cells": list(levels), "l1_errors": errs.tolist(),
                         "seconds": secs.tolist(), "target_error": TARGET_ERROR,
                         "seconds_to_target": t_target})
-    ratios = {
-        "muscl_vs_pyclaw_fortran_p3": times[("clawpack_fortran_burgers", 3.0)]
-        / times[("muscl", 3.0)],
-        "muscl_vs_pyclaw_python_p1.5": times[("clawpack", 1.5)] / times[("muscl", 1.5)],
-        "godunov_vs_pyclaw_python_p1.5": times[("clawpack", 1.5)] / times[("godunov", 1.5)],
-    }
-    targets = {"muscl_vs_pyclaw_fortran_p3": 1.0, "muscl_vs_pyclaw_python_p1.5": 3.0,
-               "godunov_vs_pyclaw_python_p1.5": 3.0}
-    for name, ratio in ratios.items():
+    targets = {}
+    for ours in ("muscl", "wave_propagation"):
+        targets[(ours, "clawpack_fortran_burgers", 3.0)] = 1.0
+    for ours in ("godunov", "muscl", "wave_propagation"):
+        targets[(ours, "clawpack", 1.5)] = 3.0
+    for (ours, theirs, p), target in targets.items():
+        name = f"{ours}_vs_{theirs}_p{p:g}"
+        ratio = times[(theirs, p)] / times[(ours, p)]
         records.append({"bench": "fv.equal_error_ratio", "ratio": name, "speedup": ratio,
-                        "target": targets[name], "ok": bool(ratio >= targets[name])})
+                        "target": target, "ok": bool(ratio >= target),
+                        "note": "not reached" if np.isnan(ratio) else ""})
     return records
 
 

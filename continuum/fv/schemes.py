@@ -42,7 +42,8 @@ from .limiters import LIMITERS
 from .stepping import TIME_STEPPERS, TimeStepper
 
 __all__ = [
-    "BOUNDARIES", "ContactLossError", "FiniteVolume", "Godunov", "Muscl", "flux_values", "march",
+    "BOUNDARIES", "ContactLossError", "FiniteVolume", "Godunov", "Muscl", "WavePropagation",
+    "flux_values", "march",
 ]
 
 #: Boundary conditions of the finite-volume schemes.
@@ -151,6 +152,15 @@ class FiniteVolume(Solver):
     @abstractmethod
     def sides(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(left, right)`` views of ``a``, each shape (n + 1,)."""
+
+    def stage(self, flux, u, prev, ext, buf, fq, lam: float, w: float, speed: float):
+        """One Shu-Osher stage in place on ``u``: interface states, ``f`` on all of them,
+        the Osher flux and its difference (:func:`~continuum.fv._kernels.osher_stage`).
+        Returns ``(lo, hi, bad)``: the range of the new states, the non-finite count."""
+        q = self.interfaces(ext, buf)
+        ql, qr = self.sides(q)
+        fl, fr = self.sides(flux_values(flux, q, fq))
+        return K.osher_stage(u, prev, ql, qr, fl, fr, lam, w)
 
     # -- the solver interface --------------------------------------------------------
     def _solve(self, flux, profile, grid: Grid, times: np.ndarray) -> Outcome:
@@ -295,10 +305,7 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
                     prev[:] = u
                 for w in weights:
                     _fill(ext, u, g, scheme.boundary, upstream_left, inflow)
-                    q = scheme.interfaces(ext, buf)
-                    ql, qr = scheme.sides(q)
-                    fl, fr = scheme.sides(flux_values(flux, q, fq))
-                    lo, hi, bad = K.osher_stage(u, prev, ql, qr, fl, fr, lam, w)
+                    lo, hi, bad = scheme.stage(flux, u, prev, ext, buf, fq, lam, w, speed)
                     if bad:
                         raise NonFiniteError(
                             f"{scheme.name}: {bad} non-finite cells at T = {t_new:.10g} "
@@ -423,3 +430,72 @@ class Muscl(FiniteVolume):
     def sides(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(a[0], a[1])``: the rows ``qL`` and ``qR`` (or their fluxes)."""
         return a[0], a[1]
+
+
+@dataclass(frozen=True, kw_only=True)
+class WavePropagation(FiniteVolume):
+    """LeVeque's high-resolution wave-propagation scheme (what PyClaw's classic solver
+    runs): the Godunov flux plus a limited Lax-Wendroff correction, one forward step.
+
+    .. math::
+
+        F_{i-1/2} = F^{G}(u_{i-1}, u_i)
+            + \tfrac12 |s|\\Big(1 - \frac{\\Delta t}{\\Delta x}|s|\\Big)
+              \\,\\mathrm{limiter}(W_{\\mathrm{upwind}}, W_{i-1/2}),
+        \\qquad W_{i-1/2} = u_i - u_{i-1}
+
+    Second order in smooth regions; stable for ``cfl <= 1``. For a nonlinear flux it is
+    not strictly TVD at large Courant numbers: at ``cfl = 0.9`` (the default, PyClaw's
+    too) the p = 3 pulse overshoots its initial maximum by 1% near breaking, exactly as
+    PyClaw's Fortran ``burgers_1D`` does; at ``cfl <= 0.5`` no new extrema were seen for
+    p in {0.5, 1.5, 3} and every limiter (tests/continuum/test_fv_wave.py).
+    Limiting the *wave* with
+    the Lax-Wendroff correction keeps far more of a smooth extremum than limiting the
+    *slopes* of a MUSCL reconstruction: on the paper's pulse its error is about 9x
+    smaller than ``muscl``'s on the same cells (docs/solvers.md).
+
+    Parameters
+    ----------
+    limiter : str
+        A name in :data:`~continuum.fv.limiters.LIMITERS` (default ``"mc"``); the wave
+        limiter ``phi(theta) W`` is the symmetric slope limiter of the two jumps.
+    cfl : float
+        ``0 < cfl <= 1`` (default 0.9).
+    """
+
+    name: ClassVar[str] = "wave_propagation"
+    order: ClassVar[float] = 2
+    ghosts: ClassVar[int] = 2
+
+    limiter: str = "mc"
+
+    def __post_init__(self) -> None:
+        if self.limiter not in LIMITERS:
+            raise ValueError(_closest("limiter", self.limiter, LIMITERS))
+        super().__post_init__()
+
+    @property
+    def cfl_limit(self) -> float:
+        """1: each wave crosses at most one cell per step."""
+        return 1.0
+
+    @property
+    def stepper(self) -> TimeStepper:
+        """Forward Euler: the correction carries the second order in time."""
+        return TIME_STEPPERS["euler"]
+
+    def describe(self) -> str:
+        return f"wave_propagation (limiter={self.limiter!r})"
+
+    def interfaces(self, ext: np.ndarray, buf: None) -> np.ndarray:
+        return ext
+
+    @staticmethod
+    def sides(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return a[1:-2], a[2:-1]
+
+    def stage(self, flux, u, prev, ext, buf, fq, lam: float, w: float, speed: float):
+        """The whole step: ``f`` on every cell (numpy), then one compiled pass."""
+        fe = flux_values(flux, ext, fq)
+        return K.wave_stage(LIMITERS[self.limiter].slope, u, ext, fe, lam, speed,
+                            1 if flux.direction > 0 else -1)
