@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import time as _time
 from abc import abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
@@ -271,6 +272,8 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
     tol = CONTACT_TOL * scale
     lo, hi = float(u.min()), float(u.max())
     t, steps, max_cfl = 0.0, 0, 0.0
+    _warm_up(scheme, flux)
+    clock = _time.perf_counter()
     with np.errstate(over="ignore", invalid="ignore"):
         for k, target in enumerate(times):
             while t < target:
@@ -315,7 +318,20 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
                 t = t_new
             out[k] = u
     return Outcome(out, steps=steps, max_cfl=max_cfl,
-                   rhs_evaluations=steps * len(weights))
+                   rhs_evaluations=steps * len(weights),
+                   compute_seconds=_time.perf_counter() - clock)
+
+
+def _warm_up(scheme: FiniteVolume, flux) -> None:
+    """Compile the scheme's kernels on four cells, off the clock (numba compiles a
+    kernel that takes a limiter function once per limiter and process)."""
+    n, g = 4, scheme.ghosts
+    u = np.full(n, 0.5 * max(flux.delta0, 1e-3))
+    ext = np.empty(n + 2 * g)
+    _fill(ext, u, g, "outflow", True, None)
+    buf = scheme.buffer(n)
+    fq = np.empty(ext.shape if buf is None else buf.shape)
+    scheme.stage(flux, u, u.copy(), ext, buf, fq, 0.0, 0.0, 1.0)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -96,3 +96,31 @@ def test_wave_propagation_rejects_bad_options():
         SOLVERS["wave_propagation"](limiter="vanleer")
     with pytest.raises(ValueError, match="`cfl`"):
         SOLVERS["wave_propagation"](cfl=1.2)
+
+
+def test_fv_compile_time_is_off_the_clock():
+    # A fresh process compiles the limiter kernels (about 0.5 s); the recorded time is
+    # the time loop alone, so the first call records what a warm second call does.
+    import subprocess
+    import sys
+
+    code = (
+        "import time, json\n"
+        "from continuum import Flux, Sech, solve\n"
+        "from continuum.fv import Grid\n"
+        "g = Grid(x_min=-60.0, x_max=90.0, cells=300)\n"
+        "out = []\n"
+        "for _ in range(2):\n"
+        "    t0 = time.perf_counter()\n"
+        "    f = solve(Flux(p=1.5, delta0=0.01), Sech(), g, [50.0], method='muscl',\n"
+        "              limiter='superbee')\n"
+        "    out.append((f.stats.wall_seconds, time.perf_counter() - t0))\n"
+        "print(json.dumps(out))\n"
+    )
+    import json
+
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    (rec1, elapsed1), (rec2, _) = json.loads(res.stdout)
+    assert rec1 < 0.5 * elapsed1  # the compilation was not recorded
+    assert rec1 < 5 * rec2 + 0.01  # and the first run records like the second
