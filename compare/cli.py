@@ -1,74 +1,134 @@
 """The ``hertzshock`` command line: thin, it parses, calls the public API, writes files.
 
-Subcommands so far: ``shock-time`` (the predicted breaking time), ``methods`` (the
-registries), ``bench lattice|continuum|fv`` and ``demo``.  Bad input gives one clear line
-on stderr and exit code 2, never a traceback.
+``reproduce``, ``run``, ``shock-time``, ``methods``, ``bench lattice|continuum|fv`` and
+``demo``.  Bad input gives one clear line on stderr and exit code 2, a failed run one
+line and exit code 1, never a traceback.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 BENCHES = {"lattice": "lattice.bench", "continuum": "continuum.bench",
            "fv": "continuum.fv.bench"}
+#: Commands that own their argument parsing (module entry points).
+PASSTHROUGH = {"shock-time": "continuum.shock_time.cli", "demo": "compare.demo"}
 
 
 def _methods(args) -> int:
     from continuum.solve import SOLVERS
     from lattice import INTEGRATORS
 
+    from .registries import names
+
     rows = [{"family": "lattice integrator", "name": name,
              "order": getattr(cls, "order", None)} for name, cls in INTEGRATORS.items()]
     rows += [{"family": "continuum solver", "name": name, "order": cls.order}
              for name, cls in SOLVERS.items()]
+    rows += [{"family": family, "name": name, "order": None}
+             for family, kind in (("score", "scores"), ("shock detector", "detectors"))
+             for name in names(kind)]
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
         for r in rows:
-            print(f"{r['family']:<22} {r['name']:<14} order {r['order']}")
+            order = "" if r["order"] is None else f"order {r['order']}"
+            print(f"{r['family']:<22} {r['name']:<18} {order}")
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
+def _run(args) -> int:
+    from .plan import plan
+    from .run import run
+    from .scene import Scene
+
+    scene = Scene.load(args.scene)
+    if args.dry_run:
+        points = scene.points()
+        lines = [line for pt in points for line in plan(pt).describe()]
+        print(json.dumps(lines, indent=2) if args.json else "\n".join(lines))
+        return 0
+    if scene.is_sweep:
+        raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock reproduce` (or "
+                         "--dry-run to see its points)")
+    result = run(scene)
+    paths = result.write(Path(args.out))
+    summary = {"scene": scene.name, "written": [str(p) for p in paths],
+               "shock": None if result.shock is None else {
+                   "predicted": result.shock.predicted, **result.shock.numerical},
+               "seconds": result.timings.get("total")}
+    print(json.dumps(summary, indent=2) if args.json else
+          f"{scene.name}: wrote {len(paths)} files to {args.out}")
+    return 0
+
+
+def _reproduce(args) -> int:
+    from .reproduce import reproduce
+
+    paths = reproduce(Path(args.out), quick=args.quick, progress=not args.json)
+    print(json.dumps([str(p) for p in paths]) if args.json else
+          f"wrote {len(paths)} files to {args.out}")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="hertzshock", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
-    sub.add_parser("shock-time", add_help=False,
-                   help="predicted shock time T_s (see `hertzshock shock-time --help`)")
+    r = sub.add_parser("reproduce", help="the paper's figures 1-4 and a shock-time table")
+    r.add_argument("--quick", action="store_true", help="coarser, fewer sweep points")
+    r.add_argument("--out", default="out", help="output folder (default: out)")
+    r.add_argument("--json", action="store_true")
+    r.set_defaults(func=_reproduce)
+    s = sub.add_parser("run", help="run a scene (a TOML file or a built-in name)")
+    s.add_argument("scene")
+    s.add_argument("--out", default="out", help="output folder (default: out)")
+    s.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_run)
     m = sub.add_parser("methods", help="list the registered methods")
     m.add_argument("--json", action="store_true")
+    m.set_defaults(func=_methods)
+    for name in PASSTHROUGH:
+        sub.add_parser(name, add_help=False, help=f"see `hertzshock {name} --help`")
     b = sub.add_parser("bench", add_help=False,
                        help=f"benchmarks: bench {'|'.join(BENCHES)} (JSON lines)")
     b.add_argument("target", choices=list(BENCHES))
-    d = sub.add_parser("demo", add_help=False, help="the p = 1.5 space-time demo")
-    del d
+    return ap
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from continuum.errors import ContinuumError
+    from lattice.errors import LatticeError
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = parser()
     if not argv:
         ap.print_usage(sys.stderr)
         return 2
     command, rest = argv[0], argv[1:]
     try:
-        if command == "shock-time":
-            from continuum.shock_time.cli import main as shock_main
-
-            return shock_main(rest)
+        if command in PASSTHROUGH:
+            return importlib.import_module(PASSTHROUGH[command]).main(rest)
         if command == "bench" and rest and rest[0] in BENCHES:
-            import importlib
-
             return importlib.import_module(BENCHES[rest[0]]).main(rest[1:])
-        if command == "demo":
-            from .demo import main as demo_main
-
-            return demo_main(rest)
         args = ap.parse_args(argv)
-        return _methods(args)
+        return args.func(args)
     except SystemExit as exc:  # argparse: 0 for --help, 2 for bad arguments
         return int(exc.code or 0)
     except (ValueError, TypeError) as exc:
         print(f"hertzshock: error: {exc}", file=sys.stderr)
         return 2
+    except (LatticeError, ContinuumError) as exc:
+        print(f"hertzshock: run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("hertzshock: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

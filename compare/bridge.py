@@ -1,0 +1,65 @@
+r"""The bridge between the continuum and the chain: one scene, two set-ups.
+
+Coordinates: :math:`X = \varepsilon n`, :math:`T = \varepsilon t`.  The lattice starts
+from the continuum profile, :math:`y_n(0) = Y_0(\varepsilon n)`, moving in the scene's
+direction:
+
+.. math::
+
+    \dot y_n(0) = -d\,\varepsilon\,\phi(Y_0)\,Y_0'(\varepsilon n),
+    \qquad \phi(Y) = \sqrt{p}\,(\delta_0 + Y)^{(p-1)/2},\ d = \pm 1 .
+
+Only plain numbers cross between the packages (DESIGN.md's dependency rule).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plan import Plan
+from .scene import Scene, SceneError
+
+__all__ = ["continuum_setup", "lattice_setup"]
+
+
+def lattice_setup(scene: Scene, plan: Plan):
+    """The chain and its initial state for ``scene`` (``plan`` fixes sites and centre)."""
+    from lattice import Chain, Hertz, State
+
+    fx = scene.effects
+    masses = None
+    if fx["masses"] is not None:
+        pattern = np.array(fx["masses"])
+        masses = np.resize(pattern, plan.sites)
+    chain = Chain(law=Hertz(p=scene.p, delta0=scene.delta0, contact_loss=fx["contact_loss"]),
+                  sites=plan.sites, boundary=scene.chain["boundary"], masses=masses,
+                  damping=fx["damping"])
+    if fx["striker"] is not None:
+        return chain, State.striker(chain, fx["striker"]["velocity"], fx["striker"]["bead"])
+    if fx["piston"] is not None:
+        return chain, State.piston(chain, fx["piston"]["velocity"])
+    ini, eps = scene.initial, scene.eps
+    X = eps * chain.contacts.astype(float)
+    z = np.clip(ini["b"] * (X - plan.center), -700.0, 700.0)
+    y0 = ini["a"] / np.cosh(z)
+    dy0 = -ini["b"] * np.tanh(z) * y0
+    phi = np.sqrt(scene.p) * (scene.delta0 + y0) ** ((scene.p - 1) / 2)
+    rate = -ini["direction"] * eps * phi * dy0
+    return chain, State.from_strain(chain, y0, rate)
+
+
+def continuum_setup(scene: Scene, plan: Plan, n_contacts: int, first_contact: int):
+    """Flux, profile and grid covering the chain's contacts ``X = eps n``."""
+    from continuum import Flux, Sech
+    from continuum.fv import Grid
+
+    if scene.effects["striker"] is not None or scene.effects["piston"] is not None:
+        raise SceneError(f"{scene.source}: continuum methods start from the [initial] "
+                         "profile; a striker or piston scene compares no continuum")
+    ini, eps = scene.initial, scene.eps
+    flux = Flux(p=scene.p, delta0=scene.delta0, direction=ini["direction"])
+    profile = Sech(a=ini["a"], b=ini["b"], center=plan.center)
+    lo = eps * (first_contact - 0.5)
+    hi = eps * (first_contact + n_contacts - 0.5)
+    return flux, profile, lambda cells_per_site: Grid(
+        x_min=lo, x_max=hi, cells=cells_per_site * n_contacts)

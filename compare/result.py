@@ -1,0 +1,87 @@
+"""What a scene's run produced: :class:`SceneResult`, the input of every report.
+
+A result holds only what the plan computed: fields that were not asked for are
+``None`` or empty, and the report leaves their sections out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["SceneResult", "ShockTimes"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class ShockTimes:
+    """Predicted and numerical shock times of one scene, in lattice time ``t``.
+
+    Attributes
+    ----------
+    predicted : float or None
+        ``T_s / eps`` from the characteristics (``inf`` for p = 1).
+    degenerate : bool
+        The prediction is degenerate (p < 1 at d0 = 0: tail-dominated).
+    reason : str or None
+        Why, when degenerate.
+    numerical : dict
+        Detector name -> first time it tripped (NaN if never), lattice time.
+    detectors : dict
+        Detector name -> its parameters (always reported with the times).
+    resolution : float or None
+        Time resolution of the numerical shock times.
+    sensitivity : list of dict
+        Records ``{"detector", "tol", "theta", "time"}``: how T_S moves with the
+        detector's parameters.
+    """
+
+    predicted: float | None = None
+    degenerate: bool = False
+    reason: str | None = None
+    numerical: dict = field(default_factory=dict)
+    detectors: dict = field(default_factory=dict)
+    resolution: float | None = None
+    sensitivity: list = field(default_factory=list)
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class SceneResult:
+    """Everything a scene's run produced.
+
+    Attributes
+    ----------
+    scene : compare.scene.Scene
+        The resolved scene (``scene.to_toml()`` is written beside every output).
+    plan : compare.plan.Plan
+        What was run and why.
+    lattice : lattice.LatticeRun or None
+        The chain's snapshots at the profile times (and its space-time record).
+    continuum : dict
+        Method name -> ``continuum.ContinuumField`` at ``T = eps t`` of the snapshots.
+    aligned : dict
+        Method name -> ``compare.align.Aligned`` (lattice against that method).
+    shock : ShockTimes or None
+    scores : list of dict
+        Tidy score records (``score``, ``method``, ``t``, ``value``, parameters).
+    timings : dict
+        Stage -> wall seconds.
+    versions : dict
+        Python and dependency versions.
+    """
+
+    scene: Any
+    plan: Any
+    lattice: Any = None
+    continuum: dict = field(default_factory=dict)
+    aligned: dict = field(default_factory=dict)
+    shock: ShockTimes | None = None
+    scores: list = field(default_factory=list)
+    timings: dict = field(default_factory=dict)
+    versions: dict = field(default_factory=dict)
+
+    def write(self, out):
+        """Write ``report.md``, ``report.html``, ``scores.json``, ``fields.nc``,
+        ``figures/*.png`` and ``scene.toml`` into the folder ``out``; returns the paths."""
+        from .report import write_report
+
+        return write_report(self, out)

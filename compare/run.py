@@ -1,0 +1,139 @@
+"""Run a scene: exactly the runs of its plan, then alignment, scores and shock times.
+
+``run(scene) -> SceneResult``; ``SceneResult.write(dir)`` writes the report.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time as _time
+
+import numpy as np
+
+from ._io import versions
+from .bridge import continuum_setup, lattice_setup
+from .plan import Plan, plan
+from .result import SceneResult, ShockTimes
+from .scene import Scene, SceneError
+
+__all__ = ["ShockWatch", "run"]
+
+#: Methods whose values are exact: sampled at cell centres placed on the contacts.
+EXACT = ("characteristics", "lax_oleinik")
+
+
+class ShockWatch:
+    """A ``stop`` event for :func:`lattice.simulate`: true once every detector tripped."""
+
+    def __init__(self, detectors: dict, interval: float):
+        self.detectors, self.interval = detectors, interval
+        self.first = {name: math.nan for name in detectors}
+
+    def __call__(self, t, strain) -> bool:
+        for name, det in self.detectors.items():
+            if math.isnan(self.first[name]) and det(t, strain):
+                self.first[name] = t
+        return not any(math.isnan(v) for v in self.first.values())
+
+
+def _detectors(scene: Scene, resolution: float) -> dict:
+    from .detect import get_detector
+
+    theta = {"theta": 0.1}
+    return {name: get_detector(name, interval=resolution, **(theta if name == "hump" else {}))
+            for name in scene.outputs["detectors"]}
+
+
+def _lattice(scene: Scene, pl: Plan, timings: dict):
+    from lattice import simulate
+
+    chain, state = lattice_setup(scene, pl)
+    opts = scene.solvers.get("lattice", {"integrator": "auto", "dt": None})
+    detectors = _detectors(scene, pl.record) if scene.outputs["shock_time"] is True else {}
+    stop = ShockWatch(detectors, pl.record) if pl.stop_at_shock else None
+    times = list(pl.snapshot_times) or [pl.lattice_end]
+    if times[-1] < pl.lattice_end:
+        times.append(pl.lattice_end)
+    start = _time.perf_counter()
+    result = simulate(chain, state, times, integrator=opts["integrator"], dt=opts["dt"],
+                      record=pl.record, stop=stop, progress=pl.lattice_end > 2000)
+    timings["lattice"] = _time.perf_counter() - start
+    keep = np.isin(result.t, pl.snapshot_times)
+    run = dataclasses.replace(result, t=result.t[keep], strain=result.strain[keep],
+                              velocity=result.velocity[keep], energy=result.energy[keep])
+    return run, detectors
+
+
+def _shock_times(scene, pl, run, detectors) -> ShockTimes:
+    from .detect import sensitivity, shock_time_from_record
+
+    numerical, rows = {}, []
+    if detectors and run is not None and run.record_t is not None:
+        numerical = {name: shock_time_from_record(run.record_t, run.record_strain, det)
+                     for name, det in detectors.items()}
+        rows = sensitivity(run.record_t, run.record_strain)
+    return ShockTimes(predicted=pl.t_s, degenerate=pl.degenerate, reason=pl.reason,
+                      numerical=numerical,
+                      detectors={n: d.describe() for n, d in detectors.items()},
+                      resolution=pl.record if detectors else None, sensitivity=rows)
+
+
+def _continuum(scene, pl, run, timings) -> dict:
+    from continuum import solve
+
+    if not pl.continuum:
+        return {}
+    flux, profile, grid_for = continuum_setup(scene, pl, run.n.size, int(run.n[0]))
+    fields = {}
+    for method, times in pl.continuum.items():
+        opts = dict(scene.solvers[method])
+        per_site = opts.pop("cells_per_site")
+        if method in EXACT:
+            opts.setdefault("sample", "centers")
+            if scene.outputs["theta"] and scene.delta0 == 0 and scene.p < 1:
+                opts.setdefault("theta", scene.outputs["theta"])
+        grid = grid_for(per_site or (1 if method in EXACT else 4))
+        start = _time.perf_counter()
+        fields[method] = solve(flux, profile, grid, list(times), method=method, **opts)
+        timings[f"continuum.{method}"] = _time.perf_counter() - start
+    return fields
+
+
+def _scores(scene, pl, run, fields) -> tuple[dict, list]:
+    from .align import align
+    from .scores import evaluate, records_to_table
+
+    aligned, records = {}, []
+    for method, field in fields.items():
+        keep = np.isin(run.t * scene.eps, field.t) | np.isclose(
+            run.t[:, None] * scene.eps, field.t[None, :], rtol=1e-12, atol=0).any(axis=1)
+        sub = dataclasses.replace(run, t=run.t[keep], strain=run.strain[keep],
+                                  velocity=run.velocity[keep], energy=run.energy[keep])
+        aligned[method] = align(sub, field, scene.eps, amplitude=scene.initial["a"])
+        rows = records_to_table(evaluate(aligned[method], pl.scores), nan=math.nan)
+        records += [{"method": method, **row} for row in rows]
+    return aligned, records
+
+
+def run(scene: Scene | str) -> SceneResult:
+    """Run ``scene`` (a :class:`Scene`, a path or a built-in name) as planned."""
+    if not isinstance(scene, Scene):
+        scene = Scene.load(scene)
+    if scene.is_sweep:
+        raise SceneError(f"{scene.source}: a sweep scene runs point by point "
+                         "(hertzshock reproduce, or compare.run on scene.points())")
+    timings = {}
+    start = _time.perf_counter()
+    pl = plan(scene)
+    timings["plan"] = _time.perf_counter() - start
+    lattice_run, detectors = (None, {})
+    if pl.lattice:
+        lattice_run, detectors = _lattice(scene, pl, timings)
+    shock = _shock_times(scene, pl, lattice_run, detectors) if pl.prediction else None
+    fields = _continuum(scene, pl, lattice_run, timings) if lattice_run is not None else {}
+    aligned, records = _scores(scene, pl, lattice_run, fields) if pl.scores else ({}, [])
+    timings["total"] = _time.perf_counter() - start
+    return SceneResult(scene=scene, plan=pl, lattice=lattice_run, continuum=fields,
+                       aligned=aligned, shock=shock, scores=records, timings=timings,
+                       versions=versions())

@@ -1,0 +1,435 @@
+"""Scenes: a strict TOML description of the physics and of the outputs wanted.
+
+A scene names the material, the initial pulse, the chain, the effects, the solvers and
+the outputs; :func:`compare.plan.plan` derives from it the minimal runs.  Loading is
+strict: an unknown table or key, a value of the wrong type or out of range is a
+:class:`SceneError` naming the file, the key, the value and what is allowed.
+
+Times in ``[outputs]`` are lattice times ``t`` or multiples of the predicted shock
+time written ``"0.5 Ts"``.  Lengths in ``[initial]`` are continuum lengths ``X = eps n``.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from dataclasses import asdict, dataclass, field
+from importlib import resources
+from pathlib import Path
+
+__all__ = ["SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec", "builtin_scenes"]
+
+
+class SceneError(ValueError):
+    """A scene file that cannot be used; the message names file, key, value, allowed."""
+
+
+# -- value checks: each returns the cleaned value or raises ValueError(allowed) --------
+def _number(lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
+    def check(v):
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ValueError("a number")
+        v = float(v)
+        ok = math.isfinite(v) and (v > lo if lo_open else v >= lo) and (
+            v < hi if hi_open else v <= hi)
+        if not ok:
+            left = "(" if lo_open else "["
+            right = ")" if hi_open else "]"
+            raise ValueError(f"a finite number in {left}{lo:g}, {hi:g}{right}")
+        return v
+    return check
+
+
+def _integer(lo):
+    def check(v):
+        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+            raise ValueError(f"an integer >= {lo}")
+        return int(v)
+    return check
+
+
+def _choice(*allowed):
+    def check(v):
+        if v not in allowed:
+            raise ValueError("one of " + ", ".join(repr(a) for a in allowed))
+        return v
+    return check
+
+
+def _boolean(v):
+    if not isinstance(v, bool):
+        raise ValueError("true or false")
+    return v
+
+
+def _sites(v):
+    if v == "auto":
+        return v
+    return _integer(3)(v)
+
+
+def _optional(check):
+    def inner(v):
+        return None if v is None else check(v)
+    return inner
+
+
+def _shock_output(v):
+    if v is True or v is False or v == "predicted":
+        return v
+    raise ValueError('false, "predicted" (the characteristics only) or true (predicted and '
+                     'numerical)')
+
+
+def _string(v):
+    if not isinstance(v, str):
+        raise ValueError("a string")
+    return v
+
+
+_TIME = re.compile(r"^\s*([-+0-9.eE]+)\s*(Ts)?\s*$")
+
+
+@dataclass(frozen=True)
+class TimeSpec:
+    """A lattice time, absolute (``value``) or in units of the predicted ``t_s``."""
+
+    value: float
+    in_ts: bool = False
+
+    @classmethod
+    def parse(cls, v) -> TimeSpec:
+        if isinstance(v, bool):
+            raise ValueError('a time >= 0 (a number, or a string like "0.5 Ts")')
+        if isinstance(v, int | float):
+            x = float(v)
+            unit = False
+        elif isinstance(v, str) and (m := _TIME.match(v)):
+            try:
+                x = float(m.group(1))
+            except ValueError:
+                raise ValueError('a time >= 0 (a number, or "0.5 Ts")') from None
+            unit = m.group(2) is not None
+        else:
+            raise ValueError('a time >= 0 (a number, or a string like "0.5 Ts")')
+        if not (math.isfinite(x) and x >= 0):
+            raise ValueError('a time >= 0 (a number, or a string like "0.5 Ts")')
+        return cls(x, unit)
+
+    def resolve(self, t_s: float | None) -> float:
+        """The lattice time; ``t_s`` is the predicted shock time in lattice units."""
+        if not self.in_ts:
+            return self.value
+        if t_s is None or not math.isfinite(t_s) or t_s <= 0:
+            raise SceneError(f"time {self} is in units of Ts, but the predicted shock time is "
+                             f"{t_s!r}; give absolute times (or theta for degenerate cases)")
+        return self.value * t_s
+
+    def __str__(self):
+        return f"{self.value:g} Ts" if self.in_ts else f"{self.value:g}"
+
+
+def _times(v):
+    if not isinstance(v, list) or not v:
+        raise ValueError('a non-empty list of times (numbers or "0.5 Ts")')
+    return tuple(TimeSpec.parse(x) for x in v)
+
+
+def _names(registry_name):
+    def check(v):
+        from .registries import names
+
+        allowed = names(registry_name)
+        if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+            raise ValueError(f"a list of names from: {', '.join(allowed)}")
+        bad = [x for x in v if x not in allowed]
+        if bad:
+            raise ValueError(f"names from: {', '.join(allowed)} (unknown: {', '.join(bad)})")
+        return tuple(v)
+    return check
+
+
+def _striker(v):
+    if not isinstance(v, dict) or set(v) - {"velocity", "bead"} or "velocity" not in v:
+        raise ValueError("a table { velocity = <number>, bead = <integer, default 0> }")
+    return {"velocity": _number()(v["velocity"]), "bead": _integer(0)(v.get("bead", 0))}
+
+
+def _piston(v):
+    if not isinstance(v, dict) or set(v) != {"velocity"}:
+        raise ValueError("a table { velocity = <number > 0> }")
+    return {"velocity": _number(0, lo_open=True)(v["velocity"])}
+
+
+def _values(v):
+    if isinstance(v, list) and v and all(isinstance(x, int | float) and not isinstance(x, bool)
+                                          and math.isfinite(x) for x in v):
+        return tuple(float(x) for x in v)
+    raise ValueError("a non-empty list of finite numbers")
+
+
+def _masses(v):
+    if isinstance(v, list) and v and all(isinstance(x, int | float) and not isinstance(x, bool)
+                                          and x > 0 for x in v):
+        return tuple(float(x) for x in v)
+    raise ValueError("a list of positive masses, repeated along the chain (e.g. [1.0, 2.0])")
+
+
+#: table -> key -> (check, default).  The one description of a scene file.
+SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
+    "": {"name": (_string, "scene"), "description": (_string, "")},
+    "material": {"p": (_number(0, 50, lo_open=True), 1.5),
+                 "delta0": (_number(0, 10), 0.0)},
+    "initial": {"profile": (_choice("sech"), "sech"),
+                "a": (_number(0, 10, lo_open=True), 0.01),
+                "b": (_number(0, 100, lo_open=True), 0.3),
+                "eps": (_number(0, 10, lo_open=True), 1.0),
+                "direction": (_choice(1, -1), 1),
+                "center": (_optional(_number()), None)},
+    "chain": {"sites": (_sites, "auto"), "boundary": (_choice("fixed", "periodic"), "fixed")},
+    "effects": {"contact_loss": (_boolean, True), "damping": (_number(0, 100), 0.0),
+                "masses": (_optional(_masses), None), "striker": (_optional(_striker), None),
+                "piston": (_optional(_piston), None)},
+    "sweep": {"key": (_optional(_choice("material.p", "material.delta0", "initial.eps",
+                                        "initial.a", "initial.b")), None),
+              "values": (_optional(_values), None)},
+    "outputs": {"profile_times": (_optional(_times), None),
+                "spacetime": (_boolean, False),
+                "shock_time": (_shock_output, False),
+                "detectors": (_names("detectors"), ("hump", "paper")),
+                "resolution": (_number(0, 1e6, lo_open=True), 0.5),
+                "theta": (_optional(_number(0, 1, lo_open=True, hi_open=True)), None),
+                "scores": (_names("scores"), ())},
+}
+LATTICE_SOLVER = {"integrator": (_string, "auto"),
+                  "dt": (_optional(_number(0, 1e3, lo_open=True)), None)}
+#: Scene-level keys of a [solvers.<method>] table; the rest are the method's own options.
+#: cells_per_site defaults to 1 for the exact methods (their cell centres sit on the
+#: contacts X = eps n: point values, no interpolation) and to 4 for time-stepping ones.
+CONTINUUM_KEYS = {"cells_per_site": (_optional(_integer(1)), None)}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scene:
+    """A validated scene (see the module docstring and docs/scenes.md)."""
+
+    name: str = "scene"
+    description: str = ""
+    material: dict = field(default_factory=dict)
+    initial: dict = field(default_factory=dict)
+    chain: dict = field(default_factory=dict)
+    effects: dict = field(default_factory=dict)
+    solvers: dict = field(default_factory=dict)
+    outputs: dict = field(default_factory=dict)
+    sweep: dict = field(default_factory=dict)
+    source: str = "<dict>"
+
+    # -- construction ----------------------------------------------------------------
+    @classmethod
+    def load(cls, path) -> Scene:
+        """Load a TOML file, or a built-in scene by name (``"fig1a"``)."""
+        p = Path(path)
+        if not p.exists() and str(path) in builtin_scenes():
+            text = resources.files("compare.scenes").joinpath(f"{path}.toml").read_text()
+            return cls.from_toml(text, source=f"builtin:{path}")
+        try:
+            text = p.read_text()
+        except OSError as exc:
+            raise SceneError(f"{path}: cannot read the scene file ({exc.strerror}); "
+                             f"built-in scenes: {', '.join(builtin_scenes())}") from None
+        return cls.from_toml(text, source=str(path))
+
+    @classmethod
+    def from_toml(cls, text: str, source: str = "<string>") -> Scene:
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise SceneError(f"{source}: not valid TOML: {exc}") from None
+        return cls.from_dict(data, source=source)
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str = "<dict>") -> Scene:
+        from .registries import names
+
+        if not isinstance(data, dict):
+            raise SceneError(f"{source}: a scene is a table of tables")
+        tables = set(SCENE_SCHEMA) - {""} | {"solvers"}
+        top = {k: v for k, v in data.items() if not isinstance(v, dict)}
+        for key in set(data) - set(top):
+            if key not in tables:
+                raise SceneError(f"{source}: unknown table [{key}]; allowed: "
+                                 f"{', '.join(sorted(tables))}")
+        out = {"source": source, **_table(source, "", top, SCENE_SCHEMA[""])}
+        for table in ("material", "initial", "chain", "effects", "outputs", "sweep"):
+            out[table] = _table(source, table, data.get(table, {}), SCENE_SCHEMA[table])
+        solvers = data.get("solvers", {"lattice": {}})
+        allowed = ["lattice", *names("solvers")]
+        resolved = {}
+        for name, opts in solvers.items():
+            if name not in allowed:
+                raise SceneError(f"{source}: unknown table [solvers.{name}]; allowed: "
+                                 f"{', '.join(allowed)}")
+            if not isinstance(opts, dict):
+                raise SceneError(f"{source}: [solvers.{name}] must be a table")
+            if name == "lattice":
+                resolved[name] = _table(source, "solvers.lattice", opts, LATTICE_SOLVER)
+                _check_integrator(source, resolved[name]["integrator"])
+            else:
+                resolved[name] = _continuum_options(source, name, opts)
+        out["solvers"] = resolved
+        scene = cls(**out)
+        scene._check_consistency()
+        return scene
+
+    def _check_consistency(self):
+        p, fx = self.material["p"], self.effects
+        if (self.sweep["key"] is None) != (self.sweep["values"] is None):
+            raise SceneError(f"{self.source}: [sweep] needs both `key` and `values`")
+        if not fx["contact_loss"] and p != round(p):
+            raise SceneError(f"{self.source}: [effects] contact_loss = false needs an integer "
+                             f"p (the bonded law), got [material] p = {p!r}")
+        if fx["piston"] and self.chain["boundary"] != "fixed":
+            raise SceneError(f"{self.source}: [effects] piston needs [chain] boundary = "
+                             f"'fixed', got {self.chain['boundary']!r}")
+        needs_continuum = bool(self.outputs["scores"])
+        if needs_continuum and not self.continuum_methods:
+            raise SceneError(f"{self.source}: [outputs] scores need a continuum method: add a "
+                             "[solvers.<method>] table (e.g. [solvers.characteristics])")
+        if self.outputs["scores"] and not self.outputs["profile_times"]:
+            raise SceneError(f"{self.source}: [outputs] scores need [outputs] profile_times "
+                             "(the times at which lattice and continuum are compared)")
+
+    # -- views -----------------------------------------------------------------------
+    @property
+    def p(self) -> float:
+        return self.material["p"]
+
+    @property
+    def delta0(self) -> float:
+        return self.material["delta0"]
+
+    @property
+    def eps(self) -> float:
+        return self.initial["eps"]
+
+    @property
+    def is_sweep(self) -> bool:
+        return self.sweep["key"] is not None
+
+    def points(self) -> list[Scene]:
+        """The scenes of a sweep, one per value (a plain scene is its own only point)."""
+        if not self.is_sweep:
+            return [self]
+        key = self.sweep["key"]
+        return [self.replace(**{key: v, "sweep.key": None, "sweep.values": None,
+                                "name": f"{self.name}[{key.split('.')[-1]}={v:g}]"})
+                for v in self.sweep["values"]]
+
+    @property
+    def continuum_methods(self) -> tuple[str, ...]:
+        return tuple(k for k in self.solvers if k != "lattice")
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d.pop("source")
+        out = d["outputs"]
+        if out["profile_times"] is not None:
+            out["profile_times"] = [str(t) if t.in_ts else t.value
+                                    for t in self.outputs["profile_times"]]
+        for k in ("detectors", "scores"):
+            out[k] = list(out[k])
+        if d["sweep"]["values"] is not None:
+            d["sweep"]["values"] = list(d["sweep"]["values"])
+        return d
+
+    def to_toml(self) -> str:
+        """The resolved scene as TOML (every default made explicit)."""
+        d = self.to_dict()
+        lines = [f"name = {_toml(d['name'])}", f"description = {_toml(d['description'])}"]
+        for table in ("material", "initial", "chain", "effects", "outputs", "sweep"):
+            items = [f"{k} = {_toml(v)}" for k, v in d[table].items() if v is not None]
+            if items or table != "sweep":
+                lines += [f"\n[{table}]", *items]
+        for name, opts in d["solvers"].items():
+            lines.append(f"\n[solvers.{name}]")
+            lines += [f"{k} = {_toml(v)}" for k, v in opts.items() if v is not None]
+        return "\n".join(lines) + "\n"
+
+    def replace(self, **changes) -> Scene:
+        """A new scene with ``{"material.p": 0.5, ...}``-style changes, validated again."""
+        d = self.to_dict()
+        for key, value in changes.items():
+            table, _, k = key.rpartition(".")
+            target = d
+            for part in table.split(".") if table else []:
+                target = target.setdefault(part, {})
+            target[k] = value
+        return Scene.from_dict(d, source=f"{self.source} (modified)")
+
+
+def _toml(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, int | float):
+        return repr(v)
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml(x)}" for k, x in v.items()) + " }"
+    raise TypeError(f"cannot write {v!r} as TOML")
+
+
+def _table(source, table, given, schema) -> dict:
+    where = f"[{table}] " if table else ""
+    if not isinstance(given, dict):
+        raise SceneError(f"{source}: [{table}] must be a table")
+    unknown = sorted(set(given) - set(schema))
+    if unknown:
+        import difflib
+
+        close = difflib.get_close_matches(unknown[0], list(schema), n=1)
+        hint = f"; did you mean `{close[0]}`?" if close else ""
+        raise SceneError(f"{source}: {where}unknown key `{unknown[0]}`; allowed: "
+                         f"{', '.join(schema)}{hint}")
+    out = {}
+    for key, (check, default) in schema.items():
+        if key not in given:
+            out[key] = default
+            continue
+        try:
+            out[key] = check(given[key])
+        except ValueError as exc:
+            raise SceneError(f"{source}: {where}{key} = {given[key]!r} is not allowed; "
+                             f"allowed: {exc}") from None
+    return out
+
+
+def _check_integrator(source, name):
+    from lattice import INTEGRATORS
+
+    if name not in INTEGRATORS:
+        raise SceneError(f"{source}: [solvers.lattice] integrator = {name!r} is not allowed; "
+                         f"allowed: {', '.join(INTEGRATORS)}")
+
+
+def _continuum_options(source, name, opts) -> dict:
+    from continuum.solve import get_solver
+
+    own = _table(source, f"solvers.{name}", {k: v for k, v in opts.items()
+                                             if k in CONTINUUM_KEYS}, CONTINUUM_KEYS)
+    method_opts = {k: v for k, v in opts.items() if k not in CONTINUUM_KEYS}
+    try:
+        get_solver(name, **method_opts)
+    except (TypeError, ValueError) as exc:
+        raise SceneError(f"{source}: [solvers.{name}] {exc}") from None
+    return {**own, **method_opts}
+
+
+def builtin_scenes() -> list[str]:
+    """Names of the scenes shipped with the package (the paper's panels)."""
+    folder = resources.files("compare.scenes")
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+

@@ -1,0 +1,53 @@
+"""Plans run only what a scene's outputs need (checked on the plan and on the result)."""
+
+from compare.plan import plan
+from compare.run import run
+from compare.scene import Scene
+
+
+def scene(outputs: str, solvers: str = "") -> Scene:
+    return Scene.from_toml(f"""
+[material]
+p = 1.5
+delta0 = 0.01
+{solvers}
+[outputs]
+{outputs}
+""")
+
+
+def test_predicted_shock_time_only_runs_no_lattice_and_no_finite_volumes():
+    s = scene('shock_time = "predicted"', "[solvers.muscl]\n")
+    pl = plan(s)
+    assert pl.runs == ["prediction"] and not pl.lattice and not pl.continuum
+    result = run(s)
+    assert result.lattice is None and result.continuum == {}
+    assert abs(result.shock.predicted - 101.4512) < 1e-3
+    assert set(result.timings) == {"plan", "total"}  # nothing else was timed, or run
+
+
+def test_numerical_shock_time_only_stops_the_lattice_once_detected():
+    s = scene("shock_time = true\ndetectors = [\"hump\"]\nresolution = 1.0")
+    pl = plan(s)
+    assert pl.lattice and pl.stop_at_shock and pl.record == 1.0 and not pl.snapshot_times
+    result = run(s)
+    stats = result.lattice.stats
+    assert stats.stopped_early and stats.stop_time < pl.lattice_end
+    assert result.shock.numerical["hump"] == stats.stop_time
+
+
+def test_characteristics_skip_times_past_the_shock():
+    s = scene('profile_times = [0.0, "0.5 Ts", "2 Ts"]', "[solvers.characteristics]\n")
+    pl = plan(s)
+    assert len(pl.continuum["characteristics"]) == 2
+    assert len(pl.skipped["characteristics"][0]) == 1
+    assert pl.lattice_end == 2 * pl.t_s and pl.record is None
+    assert any("skips" in line for line in pl.describe())
+
+
+def test_lattice_only_up_to_the_last_time_needed():
+    s = scene("profile_times = [5.0, 10.0]")
+    pl = plan(s)
+    assert pl.lattice_end == 10.0 and not pl.prediction and pl.runs == ["lattice"]
+    result = run(s)
+    assert list(result.lattice.t) == [5.0, 10.0] and result.shock is None
