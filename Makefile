@@ -19,6 +19,9 @@ $(STAMP): pyproject.toml
 	@command -v gfortran >/dev/null 2>&1 || { \
 	  echo "installing gfortran (clawpack builds from source)"; \
 	  apt-get update -qq && apt-get install -y -qq gfortran; }
+	@command -v chromium >/dev/null 2>&1 || { \
+	  echo "installing chromium (tests open report.html headless)"; \
+	  apt-get update -qq && apt-get install -y -qq chromium; }
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip setuptools wheel
 	$(BIN)/python -m pip install -q -e '.[dev]'

@@ -1,0 +1,290 @@
+"""The figures of a report, in the style of the paper's Figs 1-4 (matplotlib, Agg).
+
+Every function returns a fresh :class:`matplotlib.figure.Figure` built without
+``pyplot``, so no global figure state is created or leaked; save it with
+``fig.savefig(path)``. Lattice curves are solid black; the continuum methods dashed,
+the first of them (``characteristics`` when present) red as in the paper. Space is
+``X = eps n``, time the lattice time ``t`` (continuum snapshots sit at ``T = eps t``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from matplotlib.figure import Figure
+
+__all__ = ["as_float", "method_colors", "profiles", "score_series", "scores_over_time",
+           "shock_time_vs", "spacetime"]
+
+#: Colours of the continuum methods after the first (which is red).
+PALETTE = ("tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:cyan",
+           "tab:pink", "tab:olive")
+#: Grey of the predicted shock-time line (the paper's Figs 1-2, right column).
+PREDICTED_GREY = "0.55"
+#: Vertical spacing of the offset profiles, in units of the largest lattice strain.
+OFFSET = 1.2
+#: Fraction of the largest strain below which a profile counts as quiet (sets the x range).
+QUIET = 1e-3
+
+
+def method_colors(methods: Sequence[str]) -> dict[str, str]:
+    """Colour of each continuum method: red for ``characteristics`` (or the first), then
+    :data:`PALETTE` in order."""
+    ordered = sorted(dict.fromkeys(methods), key=lambda m: m != "characteristics")
+    colors = {}
+    for i, method in enumerate(ordered):
+        colors[method] = "tab:red" if i == 0 else PALETTE[(i - 1) % len(PALETTE)]
+    return colors
+
+
+def _snapshot(field, time: float) -> np.ndarray | None:
+    """The row of ``field.strain`` at continuum time ``time`` (None if not stored)."""
+    j = int(np.argmin(np.abs(field.t - time)))
+    if abs(field.t[j] - time) <= 1e-9 * max(1.0, abs(time)):
+        return field.strain[j]
+    return None
+
+
+def _active_range(x: np.ndarray, rows: np.ndarray, pad: float = 0.1) -> tuple[float, float]:
+    """The x interval where any row exceeds :data:`QUIET` of the largest value, padded."""
+    peak = np.max(np.abs(rows))
+    active = np.flatnonzero(np.any(np.abs(rows) > QUIET * peak, axis=0)) if peak > 0 else []
+    if len(active) == 0:
+        return float(x[0]), float(x[-1])
+    lo, hi = float(x[active[0]]), float(x[active[-1]])
+    margin = pad * max(hi - lo, float(x[1] - x[0]) if x.size > 1 else 1.0)
+    return max(float(x[0]), lo - margin), min(float(x[-1]), hi + margin)
+
+
+def _shock_note(shock) -> str:
+    if shock is None or shock.predicted is None:
+        return ""
+    return f"predicted $t_s$ = {shock.predicted:.4g}"
+
+
+def profiles(result, inset: bool = True) -> Figure:
+    r"""Strain profiles at the snapshot times, offset upwards (the paper's Figs 1-2, left).
+
+    Each snapshot ``k`` is drawn as :math:`y / y_{max} + 1.2 k` over ``X = eps n``:
+    lattice solid black, each continuum method dashed at ``T = eps t``. The vertical
+    ticks mark the baselines and carry the times. The optional inset magnifies, at the
+    snapshot nearest the predicted shock time, the region of the steepest lattice slope
+    (the front for p > 1, the back for p < 1), in raw strain.
+
+    Parameters
+    ----------
+    result : SceneResult
+        Needs ``result.lattice`` (a ``LatticeRun``); uses ``result.continuum``,
+        ``result.scene.eps`` and ``result.shock``.
+    inset : bool
+        Draw the inset when a finite predicted shock time exists.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One main axes holding ``n_t * (1 + n_methods)`` lines (fewer when a method lacks
+        a snapshot), plus the inset axes as its child.
+    """
+    run = result.lattice
+    if run is None:
+        raise ValueError("`result.lattice` is None: profiles need the lattice snapshots")
+    eps = float(result.scene.eps)
+    X = eps * np.asarray(run.n, dtype=float)
+    scale = float(np.max(np.abs(run.strain))) or 1.0
+    colors = method_colors(list(result.continuum))
+    fig = Figure(figsize=(6.4, 6.0), layout="constrained")
+    ax = fig.add_subplot()
+    for k, t in enumerate(run.t):
+        base = OFFSET * k
+        ax.plot(X, run.strain[k] / scale + base, color="k", lw=1.4,
+                label="lattice" if k == 0 else None)
+        for method, field in result.continuum.items():
+            row = _snapshot(field, eps * t)
+            if row is not None:
+                ax.plot(field.x, row / scale + base, ls="--", lw=1.2, color=colors[method],
+                        label=method if k == 0 else None)
+    baselines = OFFSET * np.arange(len(run.t))
+    ax.set_yticks(baselines, [f"t = {t:g}" for t in run.t])
+    ax.set_xlim(*_active_range(X, run.strain))
+    top = baselines[-1] + 1.05 if len(run.t) else 1.0
+    lo = -0.15
+    shock = result.shock
+    want_inset = (inset and shock is not None and shock.predicted is not None
+                  and math.isfinite(shock.predicted) and len(run.t) > 0)
+    ax.set_ylim(lo, lo + (top - lo) / 0.6 if want_inset else top + 0.1)
+    ax.set(xlabel=r"$X = \varepsilon n$", ylabel=r"$y / y_{max}$ + offset",
+           title=f"{result.scene.name}: p = {result.scene.p:g}, "
+                 f"$\\delta_0$ = {result.scene.delta0:g}, $\\varepsilon$ = {eps:g}")
+    ax.legend(loc="upper right", fontsize=8)
+    if want_inset:
+        _inset(ax, result, X, colors)
+    return fig
+
+
+def _inset(ax, result, X: np.ndarray, colors: dict) -> None:
+    """The magnified steepest part at the snapshot nearest the predicted shock time."""
+    run, eps, ts = result.lattice, float(result.scene.eps), float(result.shock.predicted)
+    k = int(np.argmin(np.abs(run.t - ts)))
+    y = run.strain[k]
+    steep = int(np.argmax(np.abs(np.gradient(y))))
+    lo, hi = _active_range(X, run.strain[k:k + 1], pad=0.0)
+    half = max(0.15 * (hi - lo), 3.0 * eps)
+    window = (X[steep] - half, X[steep] + half)
+    sub = ax.inset_axes([0.05, 0.64, 0.5, 0.33])
+    inside = (X >= window[0]) & (X <= window[1])
+    sub.plot(X[inside], y[inside], "k.-", lw=1.0, ms=3)
+    for method, field in result.continuum.items():
+        row = _snapshot(field, eps * run.t[k])
+        if row is not None:
+            keep = (field.x >= window[0]) & (field.x <= window[1])
+            sub.plot(field.x[keep], row[keep], ls="--", lw=1.0, color=colors[method])
+    sub.set_xlim(*window)
+    sub.set_title(f"t = {run.t[k]:g} ({_shock_note(result.shock)})", fontsize=7)
+    sub.tick_params(labelsize=6)
+
+
+def spacetime(result) -> Figure:
+    """Space-time strain of the lattice record with the shock times (Figs 1-2, right).
+
+    Parameters
+    ----------
+    result : SceneResult
+        Needs ``result.lattice.record_t`` and ``record_strain``; draws the predicted
+        ``t_s`` as a solid grey line and each detector's numerical ``T_S`` dashed.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes with a ``pcolormesh`` over (``X = eps n``, ``t``) and a colour bar.
+    """
+    run = result.lattice
+    if run is None or run.record_t is None or run.record_strain is None:
+        raise ValueError("`result.lattice` has no space-time record (simulate(record=...))")
+    eps = float(result.scene.eps)
+    X = eps * np.asarray(run.n, dtype=float)
+    t, strain = np.asarray(run.record_t), np.asarray(run.record_strain)
+    fig = Figure(figsize=(6.4, 5.0), layout="constrained")
+    ax = fig.add_subplot()
+    mesh = ax.pcolormesh(X, t, strain, shading="auto", cmap="viridis", rasterized=True)
+    fig.colorbar(mesh, ax=ax, label="strain $y_n$")
+    shock = result.shock
+    if shock is not None:
+        span = f"(record ends at t = {t[-1]:g})"
+        if shock.predicted is not None and math.isfinite(shock.predicted):
+            beyond = "" if shock.predicted <= t[-1] else " " + span
+            ax.axhline(shock.predicted, color=PREDICTED_GREY, lw=2.0,
+                       label=_shock_note(shock) + beyond)
+        for i, (name, ts) in enumerate(shock.numerical.items()):
+            if ts is not None and math.isfinite(ts):
+                beyond = "" if ts <= t[-1] else " " + span
+                ax.axhline(ts, color=PALETTE[i % len(PALETTE)], ls="--", lw=1.5,
+                           label=f"numerical $T_S$ ({name}) = {ts:.4g}{beyond}")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper left", fontsize=8)
+    ax.set_xlim(*_active_range(X, strain))
+    ax.set_ylim(t[0], t[-1])
+    ax.set(xlabel=r"$X = \varepsilon n$", ylabel="t",
+           title=f"{result.scene.name}: space-time strain")
+    return fig
+
+
+def shock_time_vs(table: Sequence[dict], axis: str, log: bool = False) -> Figure:
+    """Numerical against predicted shock time over ``p`` or ``delta0`` (Figs 3-4).
+
+    Parameters
+    ----------
+    table : sequence of dict
+        Records with keys ``"p"``, ``"delta0"``, ``"predicted"``, ``"numerical"``
+        (lattice times; NaN or None where missing).
+    axis : {"p", "delta0"}
+        The horizontal variable; one panel per value of the other one.
+    log : bool
+        Log-log axes (Fig 4); records with a non-positive ``axis`` value are left out.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per panel, each with two lines: numerical (black squares) and
+        predicted (red circles).
+    """
+    if axis not in ("p", "delta0"):
+        raise ValueError(f"`axis` must be 'p' or 'delta0', got {axis!r}")
+    other = "delta0" if axis == "p" else "p"
+    groups = sorted({float(r[other]) for r in table})
+    if not groups:
+        raise ValueError("`table` is empty: nothing to plot")
+    fig = Figure(figsize=(4.2 * len(groups), 3.8), layout="constrained")
+    axes = fig.subplots(1, len(groups), squeeze=False)[0]
+    for ax, value in zip(axes, groups, strict=True):
+        rows = sorted((r for r in table if float(r[other]) == value), key=lambda r: r[axis])
+        if log:
+            rows = [r for r in rows if float(r[axis]) > 0]
+        x = np.array([float(r[axis]) for r in rows])
+        for key, style, label in (("numerical", dict(marker="s", color="k"), "numerical"),
+                                  ("predicted", dict(marker="o", color="tab:red"),
+                                   "predicted")):
+            y = np.array([np.nan if r[key] is None else float(r[key]) for r in rows])
+            ax.plot(x, y, ls="none", mfc="none", ms=7, mew=1.5, label=label, **style)
+        if log:
+            ax.set(xscale="log", yscale="log")
+        name = {"p": "p", "delta0": r"$\delta_0$"}
+        ax.set(xlabel=name[axis], ylabel="shock time $t_s$",
+               title=f"{name[other]} = {value:g}")
+        ax.legend(fontsize=8)
+    return fig
+
+
+def as_float(value) -> float:
+    """``float(value)``, or NaN for None and non-numbers."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def score_series(records: Sequence[dict]) -> dict[str, dict[str, list[tuple[float, float]]]]:
+    """Score -> method -> sorted ``(t, value)`` pairs of the records with finite both."""
+    points: dict[str, dict[str, list]] = {}
+    for rec in records:
+        t, v = as_float(rec.get("t")), as_float(rec.get("value"))
+        if math.isfinite(t) and math.isfinite(v):
+            points.setdefault(rec["score"], {}).setdefault(rec["method"], []).append((t, v))
+    for methods in points.values():
+        for method in methods:
+            methods[method].sort()
+    return points
+
+
+def scores_over_time(result) -> Figure:
+    """Each score's value against lattice time ``t``, one line per method.
+
+    Parameters
+    ----------
+    result : SceneResult
+        ``result.scores``: records with ``"score"``, ``"method"``, ``"t"``, ``"value"``;
+        records without a finite ``t`` or ``value`` are not drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per score that has a drawable record, one line per method.
+    """
+    points = score_series(result.scores)
+    if not points:
+        raise ValueError("`result.scores` has no record with a finite `t` and `value`")
+    colors = method_colors(list(result.continuum) + [m for s in points.values() for m in s])
+    ncols = min(3, len(points))
+    nrows = math.ceil(len(points) / ncols)
+    fig = Figure(figsize=(4.0 * ncols, 3.2 * nrows), layout="constrained")
+    axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
+    for ax, (score, methods) in zip(axes, points.items(), strict=False):
+        for method, tv in methods.items():
+            ax.plot([p[0] for p in tv], [p[1] for p in tv], "o-", ms=3, color=colors[method],
+                    label=method)
+        ax.set(title=score, xlabel="t")
+        ax.legend(fontsize=7)
+    for ax in axes[len(points):]:
+        ax.set_visible(False)
+    return fig

@@ -1,0 +1,486 @@
+"""Scoring reports of a scene (:func:`write_report`) and of ``hertzshock reproduce``
+(:func:`write_reproduce_report`), in Markdown and self-contained HTML.
+
+A report is first built as a short list of blocks (headings, text, tables, figures),
+rendered twice: ``report.md`` links ``figures/*.png``, ``report.html`` embeds the same
+PNGs as base64 and loads nothing from outside. Sections without data are left out.
+
+Atomicity: every file is written (with :func:`compare._io.atomic_path`) into a hidden
+staging folder beside ``out``; only when all files are complete are they moved into
+``out`` one ``os.replace`` each (same file system), ``report.html`` and ``report.md``
+last. A failure before that leaves ``out`` as it was (no new or half-written file) and
+removes the staging folder. Files of an earlier report that the new one does not write
+are left in place.
+"""
+
+from __future__ import annotations
+
+import base64
+import dataclasses
+import html
+import io
+import json
+import math
+import os
+import re
+import shutil
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from . import figures
+from ._io import atomic_path, versions
+
+__all__ = ["fields_dataset", "write_report", "write_reproduce_report"]
+
+#: Columns of the per-time scores table at most (evenly chosen among the times).
+MAX_TIME_COLUMNS = 8
+#: Files moved into place last, in this order: their presence means a complete report.
+LAST = ("report.html", "report.md")
+CSS = """body{font-family:system-ui,sans-serif;max-width:62rem;margin:2rem auto;padding:0 1rem;
+color:#222;line-height:1.45}h1,h2,h3{line-height:1.2}table{border-collapse:collapse;
+margin:.5rem 0 1rem}th,td{border:1px solid #ccc;padding:.25rem .6rem;text-align:left}
+th{background:#f2f2f2}td.num{text-align:right;font-variant-numeric:tabular-nums}
+pre{background:#f6f6f6;padding:.6rem;overflow-x:auto}figure{margin:1rem 0}
+img{max-width:100%;height:auto;border:1px solid #eee}figcaption{color:#555;font-size:.9rem}"""
+
+
+# --- the document: blocks, each rendered to Markdown (md) and to HTML (html) ------------
+
+@dataclasses.dataclass(frozen=True)
+class Heading:
+    text: str
+    level: int = 2
+
+    def md(self):
+        return f"{'#' * self.level} {self.text}"
+
+    def html(self, images):
+        return f"<h{self.level}>{html.escape(self.text)}</h{self.level}>"
+
+
+@dataclasses.dataclass(frozen=True)
+class Text:
+    text: str
+
+    def md(self):
+        return self.text
+
+    def html(self, images):
+        return f"<p>{_inline(self.text)}</p>"
+
+
+@dataclasses.dataclass(frozen=True)
+class Items:
+    lines: tuple
+
+    def md(self):
+        return "\n".join(f"- {line}" for line in self.lines)
+
+    def html(self, images):
+        return "<ul>" + "".join(f"<li>{_inline(x)}</li>" for x in self.lines) + "</ul>"
+
+
+@dataclasses.dataclass(frozen=True)
+class Code:
+    text: str
+
+    def md(self):
+        return f"```\n{self.text.rstrip()}\n```"
+
+    def html(self, images):
+        return f"<pre><code>{html.escape(self.text.rstrip())}</code></pre>"
+
+
+@dataclasses.dataclass(frozen=True)
+class Table:
+    header: tuple
+    rows: tuple
+
+    def md(self):
+        rows = [[str(c).replace("|", "\\|") for c in r] for r in (self.header, *self.rows)]
+        lines = ["| " + " | ".join(r) + " |" for r in rows]
+        return "\n".join([lines[0], "|" + "---|" * len(self.header), *lines[1:]])
+
+    def html(self, images):
+        head = "".join(f"<th>{html.escape(str(c))}</th>" for c in self.header)
+        body = "".join("<tr>" + "".join(f"<td{' class=num' * _is_number(c)}>{_inline(c)}</td>"
+                                        for c in row) + "</tr>" for row in self.rows)
+        return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+@dataclasses.dataclass(frozen=True)
+class Image:
+    name: str  # file name under figures/
+    caption: str
+
+    def md(self):
+        return f"![{self.caption}](figures/{self.name})\n\n*{self.caption}*"
+
+    def html(self, images):
+        data, cap = base64.b64encode(images[self.name]).decode("ascii"), html.escape(self.caption)
+        return (f'<figure><img src="data:image/png;base64,{data}" alt="{cap}">'
+                f"<figcaption>{cap}</figcaption></figure>")
+
+
+def _inline(text) -> str:
+    """Escaped HTML of one line of text, its Markdown links ``[a](b)`` as anchors."""
+    return re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r'<a href="\2">\1</a>', html.escape(str(text)))
+
+
+def _is_number(text) -> bool:
+    return bool(re.fullmatch(r"[-+]?(\d|inf|nan)[\d.e+-]*( %)?", str(text)))
+
+
+def render_markdown(blocks: Sequence) -> str:
+    """The blocks as Markdown (figures linked under ``figures/``)."""
+    return "\n\n".join(b.md() for b in blocks) + "\n"
+
+
+def render_html(blocks: Sequence, images: dict[str, bytes], title: str) -> str:
+    """The blocks as one self-contained HTML page (figures embedded as base64 PNG)."""
+    body = "\n".join(b.html(images) for b in blocks)
+    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            f"<title>{html.escape(title)}</title><style>{CSS}</style></head>\n"
+            f"<body>\n{body}\n</body></html>\n")
+
+
+# --- numbers and records ---------------------------------------------------------------
+
+def _fmt(value) -> str:
+    """A table cell: floats with 4 significant digits, None as an em dash."""
+    if value is None:
+        return "—"
+    return f"{value:.4g}" if isinstance(value, float | np.floating) else str(value)
+
+
+def _params(d: dict) -> str:
+    return ", ".join(f"{k}={_fmt(v)}" for k, v in d.items()) or "—"
+
+
+def _plain(obj):
+    """A JSON-ready copy: numpy scalars and arrays as Python, NaN as None, inf as "inf"."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        obj = dataclasses.asdict(obj)
+    if isinstance(obj, dict):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple | np.ndarray):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+    return obj
+
+
+def _slug(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", str(name)).strip("_.") or "scene"
+
+
+# --- sections ----------------------------------------------------------------------------
+
+def _scene_blocks(result, toml_link: str, level: int = 2) -> list:
+    s = result.scene
+    return [Heading("Scene", level),
+            Items((f"name: {s.name}", f"p = {_fmt(s.p)}", f"delta0 = {_fmt(s.delta0)}",
+                   f"eps = {_fmt(s.eps)}", f"resolved scene: {toml_link}")),
+            Code(s.to_toml())]
+
+
+def _shock_blocks(shock, eps: float, level: int = 2) -> list:
+    if shock is None:
+        return []
+    pred = shock.predicted
+    note = "characteristics, T_s = -1 / min phi(Y0)'"
+    if shock.degenerate:
+        note += f"; degenerate: {shock.reason}"
+    rows = [("predicted", _fmt(pred), _fmt(None if pred is None else eps * pred), note, "—")]
+    for name, t in shock.numerical.items():
+        rel = "—"
+        if pred is not None and t is not None and math.isfinite(pred) and pred != 0:
+            rel = f"{100 * (t - pred) / pred:+.1f} %"
+        rows.append((f"numerical ({name})", _fmt(t), _fmt(None if t is None else eps * t),
+                     _params(shock.detectors.get(name, {})), rel))
+    blocks = [Heading("Shock time", level),
+              Table(("", "t (lattice)", "T = eps t", "method / parameters", "vs predicted"),
+                    tuple(rows))]
+    if shock.resolution is not None:
+        blocks.append(Text(f"Numerical times are resolved to {_fmt(shock.resolution)} "
+                           "in lattice time."))
+    if shock.sensitivity:
+        keys = list(dict.fromkeys(k for rec in shock.sensitivity for k in rec))
+        blocks += [Heading("Sensitivity of the numerical shock time", level + 1),
+                   Table(tuple(keys), tuple(tuple(_fmt(r.get(k)) for k in keys)
+                                            for r in shock.sensitivity))]
+    return blocks
+
+
+def _scores_blocks(records: list, image: Image | None) -> list:
+    if not records:
+        return []
+    base = ("score", "method", "t", "value")
+    latest: dict[tuple, dict] = {}
+    for rec in records:
+        key = (rec["score"], rec["method"])
+        t = figures.as_float(rec.get("t"))
+        old = latest.get(key)
+        if old is None or not (figures.as_float(old.get("t")) >= t):
+            latest[key] = rec
+    rows = tuple((r["score"], r["method"], _fmt(r.get("t")), _fmt(r.get("value")),
+                  _params({k: v for k, v in r.items() if k not in base}))
+                 for r in latest.values())
+    blocks = [Heading("Scores"), Heading("At the latest time", 3),
+              Table(("score", "method", "t", "value", "parameters"), rows)]
+    times = sorted({t for r in records if math.isfinite(t := figures.as_float(r.get("t")))})
+    if len(times) > 1:
+        pick = sorted({round(i) for i in np.linspace(0, len(times) - 1,
+                                                     min(MAX_TIME_COLUMNS, len(times)))})
+        cols = [times[i] for i in pick]
+        table = {key: {} for key in latest}
+        for r in records:
+            table[(r["score"], r["method"])][figures.as_float(r.get("t"))] = r.get("value")
+        blocks += [Heading("Over time", 3),
+                   Table(("score", "method", *(f"t = {t:g}" for t in cols)),
+                         tuple((*key, *(_fmt(vals.get(t)) for t in cols))
+                               for key, vals in table.items()))]
+    if image is not None:
+        blocks.append(image)
+    return blocks
+
+
+def _dict_table(title: str, d: dict, header: tuple) -> list:
+    if not d:
+        return []
+    return [Heading(title), Table(header, tuple((k, _fmt(v)) for k, v in d.items()))]
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    return buf.getvalue()
+
+
+# --- staging: all files complete before any is moved into place --------------------------
+
+class _Staging:
+    """A hidden temporary sibling of ``out``; :meth:`commit` moves its files into ``out``."""
+
+    def __init__(self, out: Path):
+        self.out = Path(out)
+        self.out.parent.mkdir(parents=True, exist_ok=True)
+        self.root = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.staging-",
+                                          dir=self.out.parent))
+        self.files: list[str] = []
+
+    def write(self, rel: str, data: bytes | str) -> None:
+        """Write ``data`` to ``rel`` inside the staging folder (atomically)."""
+        with atomic_path(self.root / rel) as tmp:
+            if isinstance(data, str):
+                tmp.write_text(data, encoding="utf-8")
+            else:
+                tmp.write_bytes(data)
+            os.chmod(tmp, 0o644)  # mkstemp creates 0600
+        self.files.append(rel)
+
+    def commit(self) -> list[Path]:
+        """Move every file into ``out``, the :data:`LAST` ones last; return their paths."""
+        order = sorted(self.files, key=lambda r: LAST.index(r) if r in LAST else -1)
+        paths = []
+        for rel in order:
+            target = self.out / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(self.root / rel, target)
+            paths.append(target)
+        return paths
+
+    def discard(self) -> None:
+        shutil.rmtree(self.root, ignore_errors=True)
+
+
+def _write_all(out, blocks: list, images: dict, files: dict, title: str) -> list[Path]:
+    stage = _Staging(Path(out).resolve())
+    try:
+        for name, data in images.items():
+            stage.write(f"figures/{name}", data)
+        for rel, data in files.items():
+            stage.write(rel, data() if callable(data) else data)
+        stage.write("report.html", render_html(blocks, images, title))
+        stage.write("report.md", render_markdown(blocks))
+        return stage.commit()
+    finally:
+        stage.discard()
+
+
+# --- the reports ------------------------------------------------------------------------
+
+def fields_dataset(result):
+    """The result's fields as one ``xarray.Dataset`` (what ``fields.nc`` holds).
+
+    Lattice strain ``lattice_strain`` on (t, n) with coordinate ``X = eps n`` (and the
+    space-time record on (t_record, n)); each continuum method's strain
+    ``continuum_<method>`` on (t, x_<method>) with ``t`` the lattice time ``T / eps``
+    (its own ``t_<method>`` when its times differ). Attributes are plain str/float:
+    the resolved scene TOML, versions and shock times as JSON.
+    """
+    import xarray as xr
+
+    eps = float(result.scene.eps)
+    data, coords, t_shared = {}, {}, None
+    run = result.lattice
+    if run is not None:
+        t_shared = np.asarray(run.t, dtype=float)
+        coords.update(t=t_shared, n=np.asarray(run.n), X=("n", eps * np.asarray(run.n)))
+        data["lattice_strain"] = (("t", "n"), np.asarray(run.strain),
+                                  {"long_name": "lattice contact strain y_n"})
+        if run.record_t is not None:
+            coords["t_record"] = np.asarray(run.record_t, dtype=float)
+            data["lattice_record_strain"] = (("t_record", "n"), np.asarray(run.record_strain))
+    for method, field in result.continuum.items():
+        t = np.asarray(field.t, dtype=float) / eps
+        if t_shared is None:
+            t_shared = t
+            coords["t"] = t
+        tdim = "t" if t.shape == t_shared.shape and np.allclose(t, t_shared) else f"t_{method}"
+        coords.setdefault(tdim, t)
+        coords[f"x_{method}"] = np.asarray(field.x, dtype=float)
+        data[f"continuum_{method}"] = ((tdim, f"x_{method}"), np.asarray(field.strain),
+                                       {"long_name": f"continuum strain Y ({method})",
+                                        "meta": json.dumps(_plain(field.meta))})
+    if "t" in coords:
+        coords["T"] = ("t", eps * np.asarray(coords["t"]))
+    shock = result.shock
+    predicted = shock.predicted if shock is not None and shock.predicted is not None else None
+    attrs = {"title": f"hertzshock fields: {result.scene.name}",
+             "scene_name": str(result.scene.name), "scene": result.scene.to_toml(),
+             "eps": eps, "p": float(result.scene.p), "delta0": float(result.scene.delta0),
+             "predicted_shock_time": math.nan if predicted is None else float(predicted),
+             "shock": json.dumps(_plain(shock)), "versions": json.dumps(_plain(result.versions))}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _netcdf(result) -> bytes:
+    ds = fields_dataset(result)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "fields.nc"
+        ds.to_netcdf(path)
+        return path.read_bytes()
+
+
+def _result_blocks(result, images: dict, level: int, prefix: str,
+                   toml_link: str) -> tuple[list, Image | None]:
+    """Scene, plan, shock time and figures of one result, and its scores figure (placed
+    by the caller); figures are drawn only for the data the result holds, into ``images``."""
+    name, run = result.scene.name, result.lattice
+    wanted = {"profiles": (run is not None, figures.profiles, "strain profiles, lattice "
+                           "(black) and continuum (dashed), offset by time"),
+              "spacetime": (run is not None and getattr(run, "record_t", None) is not None,
+                            figures.spacetime, "space-time strain with the predicted shock "
+                            "time (grey) and the numerical ones (dashed)"),
+              "scores": (bool(figures.score_series(result.scores)), figures.scores_over_time,
+                         "scores against time")}
+    shots = {}
+    for section, (present, make, caption) in wanted.items():
+        if present:
+            images[f"{prefix}{section}.png"] = _png(make(result))
+            shots[section] = Image(f"{prefix}{section}.png", f"{name}: {caption}")
+    blocks = _scene_blocks(result, toml_link, level)
+    if result.plan is not None:
+        blocks += [Heading("Plan", level), Items(tuple(result.plan.describe()))]
+    blocks += _shock_blocks(result.shock, float(result.scene.eps), level)
+    for section, title in (("profiles", "Strain profiles"), ("spacetime", "Space-time")):
+        if section in shots:
+            blocks += [Heading(title, level), shots[section]]
+    return blocks, shots.get("scores")
+
+
+def write_report(result, out) -> list[Path]:
+    """Write the report of one scene's result into the folder ``out``.
+
+    Files: ``report.md``, ``report.html`` (self-contained), ``scores.json``,
+    ``fields.nc`` (:func:`fields_dataset`), ``figures/*.png`` (profiles, spacetime,
+    scores: each only when the result holds its data) and ``scene.toml``. Atomic as a
+    whole (see the module docstring).
+
+    Parameters
+    ----------
+    result : SceneResult
+    out : str or os.PathLike
+        Folder, created if missing.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, ``report.md`` last.
+    """
+    images: dict[str, bytes] = {}
+    blocks, scores_image = _result_blocks(result, images, 2, "", "[scene.toml](scene.toml)")
+    blocks.insert(0, Heading(f"hertzshock report: {result.scene.name}", 1))
+    blocks += _scores_blocks(result.scores, scores_image)
+    blocks += _dict_table("Timings", result.timings, ("stage", "seconds"))
+    blocks += _dict_table("Versions", result.versions, ("package", "version"))
+    blocks += [Heading("Files"), Text("[scene.toml](scene.toml): the resolved scene; "
+                                      "[scores.json](scores.json): the score records; "
+                                      "[fields.nc](fields.nc): the fields (NetCDF).")]
+    scores = {"scene": result.scene.name, "versions": result.versions,
+              "shock": result.shock, "scores": result.scores}
+    files = {"scene.toml": result.scene.to_toml(),
+             "scores.json": json.dumps(_plain(scores), indent=2, allow_nan=False) + "\n",
+             "fields.nc": lambda: _netcdf(result)}
+    return _write_all(out, blocks, images, files, f"hertzshock report: {result.scene.name}")
+
+
+def write_reproduce_report(sections: Sequence, table: Sequence[dict], out) -> list[Path]:
+    """Write the report of ``hertzshock reproduce`` into the folder ``out``.
+
+    One section per scene (its summary, shock times and figures), then the table of
+    shock times against p and delta0 with the figures of the paper's Figs 3-4
+    (:func:`compare.figures.shock_time_vs`, drawn when the table varies along that axis).
+
+    Parameters
+    ----------
+    sections : sequence of SceneResult
+        One per scene, in report order.
+    table : sequence of dict
+        Records ``{"p", "delta0", "predicted", "numerical"}`` (lattice times).
+    out : str or os.PathLike
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``report.md``, ``report.html``, ``figures/*.png``, ``scenes/<name>.toml`` (the
+        resolved scenes) and ``shock_times.json`` (the table and versions).
+    """
+    images: dict[str, bytes] = {}
+    blocks = [Heading("hertzshock reproduce: shock and rarefaction in generalized "
+                      "Hertzian chains", 1)]
+    files, used = {}, set()
+    for result in sections:
+        slug = _slug(result.scene.name)
+        while slug in used:
+            slug += "_"
+        used.add(slug)
+        files[f"scenes/{slug}.toml"] = result.scene.to_toml()
+        part, scores_image = _result_blocks(result, images, 3, f"{slug}_",
+                                            f"[scenes/{slug}.toml](scenes/{slug}.toml)")
+        blocks += [Heading(str(result.scene.name)), *part]
+        if scores_image is not None:
+            blocks += [Heading("Scores", 3), scores_image]
+    if table:
+        blocks += [Heading("Shock time against p and delta0 (Figs 3-4)"),
+                   Table(("p", "delta0", "predicted", "numerical"),
+                         tuple(tuple(_fmt(r.get(k)) for k in ("p", "delta0", "predicted",
+                                                              "numerical")) for r in table))]
+        for axis, log in (("p", False), ("delta0", True)):
+            if len({float(r[axis]) for r in table if not log or float(r[axis]) > 0}) > 1:
+                name = f"shock_time_vs_{axis}.png"
+                images[name] = _png(figures.shock_time_vs(table, axis, log=log))
+                blocks.append(Image(name, f"shock time against {axis}: numerical "
+                                          "(black squares), predicted (red circles)"))
+    run_versions = sections[0].versions if sections else versions()
+    blocks += _dict_table("Versions", run_versions, ("package", "version"))
+    files["shock_times.json"] = json.dumps(_plain({"table": list(table),
+                                                   "versions": run_versions}),
+                                           indent=2, allow_nan=False) + "\n"
+    return _write_all(out, blocks, images, files, "hertzshock reproduce")
