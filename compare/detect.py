@@ -142,8 +142,8 @@ class Paper(Detector):
     ----------
     tol : float
         Relative noise tolerance, ``0 <= tol < 1``. Default ``1e-6``: far above the
-        round-off of the strains (``~1e-16`` relative) and of the integrator's
-        error, yet below the physical ripples of a precompressed chain, which the
+        round-off of the strains (``~1e-16`` relative), yet below the physical ripples
+        of the chain (differences of ``1e-4..1e-3`` of the maximum), which the
         paper's criterion is known to react to (see ``docs/scores.md``).
     min_changes, interval
         See :class:`Detector`.
