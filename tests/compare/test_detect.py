@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from compare.detect import (
     DETECTORS,
@@ -182,3 +184,19 @@ def test_paper_trips_no_later_than_hump_on_a_real_record():
     ts = shock_time(Flux(p=p, delta0=d0), Sech(a=A, b=B)).time
     assert tp <= th
     assert tp < ts < th  # precompressed: the paper's count trips before breaking
+
+
+# -- properties --------------------------------------------------------------------------
+def _reference_count(y, floor):
+    """Plain loop: the signs of the kept differences, and their changes."""
+    signs = [math.copysign(1.0, d) for d in np.diff(y) if abs(d) > floor]
+    return sum(a != b for a, b in zip(signs, signs[1:], strict=False))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.floats(-1.0, 1.0), min_size=2, max_size=40),
+       st.sampled_from([0.0, 1e-3, 0.1]))
+def test_sign_changes_matches_a_plain_loop(values, tol):
+    y = np.array(values)
+    floor = tol * np.max(np.abs(y))
+    assert Paper(tol=tol).count(y) == _reference_count(y, floor)

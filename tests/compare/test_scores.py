@@ -5,8 +5,10 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from compare.align import align_arrays
+from compare.align import align, align_arrays
 from compare.scores import (
     SCORES,
     Onset,
@@ -18,6 +20,8 @@ from compare.scores import (
     oscillation_part,
     records_to_table,
 )
+from continuum import Flux, Grid, Sech, shock_time, solve
+from lattice import Chain, Hertz, State, simulate
 
 A, B = 0.01, 0.3
 N = np.arange(400.0)
@@ -231,3 +235,40 @@ def test_records_to_table_is_json_ready():
     assert '"score": "peak_amplitude"' in text and rows[0]["value"] is None
     assert {"score", "t", "T", "value"} <= set(rows[0])
     assert math.isnan(records_to_table(recs, nan=float("nan"))[0]["value"])
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.floats(1e-6, 1.0))
+def test_norms_ordered_l1_le_l2_le_linf(seed, scale):
+    """Power means over the same region: l1 <= l2 <= linf."""
+    rng = np.random.default_rng(seed)
+    Y = sech_rows([0.0, 1.0])
+    y = Y + scale * A * rng.normal(size=Y.shape)
+    al = aligned(y, Y, amplitude=A)
+    l1, l2, linf = (values(k, al) for k in ("l1", "l2", "linf"))
+    assert np.all(l1 <= l2 * (1 + 1e-12)) and np.all(l2 <= linf * (1 + 1e-12))
+
+
+def test_scores_of_a_real_run_against_the_entropy_solution():
+    """p = 1.5, d0 = 0: the paper's pulse on the chain against Lax-Oleinik (exact entropy
+    solution) at 31 times up to 1.5 T_s. Identical at t = 0, the discrepancy grows; linf
+    first exceeds 10 % of a shortly before the predicted breaking (0.8 T_s measured)."""
+    p, c = 1.5, 120.0
+    ts = shock_time(Flux(p=p, delta0=0.0), Sech(a=A, b=B)).time
+    chain = Chain(law=Hertz(p=p, delta0=0.0), sites=400, boundary="fixed")
+    n = chain.contacts.astype(float)
+    y0 = A / np.cosh(B * (n - c))
+    rate = np.sqrt(p) * y0 ** ((p - 1) / 2) * B * np.tanh(B * (n - c)) * y0
+    times = np.linspace(0.0, 1.5 * ts, 31)
+    run = simulate(chain, State.from_strain(chain, y0, rate), times)
+    field = solve(Flux(p=p, delta0=0.0), Sech(a=A, b=B, center=c),
+                  Grid(x_min=-0.5, x_max=400.5, cells=401), times, method="lax_oleinik",
+                  sample="centers")
+    al = align(run, field, 1.0)
+    linf = values("linf", al)
+    assert linf[0] < 1e-12 and linf[-1] > 0.3
+    (rec,) = get_score("onset", tolerance=0.1)(al)
+    assert 0.6 < rec.t / ts < 1.0
+    shape = get_score("shape")(al)
+    assert all(abs(r.extra["shift"]) < 1.0 for r in shape)  # no lag beyond a contact
+    assert shape[-1].value > 5 * shape[len(shape) // 2].value  # shape error after T_s
