@@ -15,8 +15,8 @@ from collections.abc import Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-__all__ = ["as_float", "method_colors", "profiles", "score_series", "scores_over_time",
-           "shock_time_vs", "spacetime"]
+__all__ = ["as_float", "method_colors", "profiles", "scene_figures", "score_series",
+           "scores_over_time", "shock_time_vs", "spacetime", "sweep_figures"]
 
 #: Colours of the continuum methods after the first (which is red).
 PALETTE = ("tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:cyan",
@@ -26,7 +26,7 @@ PREDICTED_GREY = "0.55"
 #: Vertical spacing of the offset profiles, in units of the largest lattice strain.
 OFFSET = 1.2
 #: Fraction of the largest strain below which a profile counts as quiet (sets the x range).
-QUIET = 1e-3
+QUIET = 2e-2
 
 
 def method_colors(methods: Sequence[str]) -> dict[str, str]:
@@ -106,7 +106,7 @@ def profiles(result, inset: bool = True) -> Figure:
                 ax.plot(field.x, row / scale + base, ls="--", lw=1.2, color=colors[method],
                         label=method if k == 0 else None)
     baselines = OFFSET * np.arange(len(run.t))
-    ax.set_yticks(baselines, [f"t = {t:g}" for t in run.t])
+    ax.set_yticks(baselines, [f"t = {t:.4g}" for t in run.t])
     ax.set_xlim(*_active_range(X, run.strain))
     top = baselines[-1] + 1.05 if len(run.t) else 1.0
     lo = -0.15
@@ -129,8 +129,8 @@ def _inset(ax, result, X: np.ndarray, colors: dict) -> None:
     k = int(np.argmin(np.abs(run.t - ts)))
     y = run.strain[k]
     steep = int(np.argmax(np.abs(np.gradient(y))))
-    lo, hi = _active_range(X, run.strain[k:k + 1], pad=0.0)
-    half = max(0.15 * (hi - lo), 3.0 * eps)
+    hump = X[np.abs(y) >= 0.5 * np.max(np.abs(y))]  # full width at half maximum
+    half = max(1.5 * (hump[-1] - hump[0]), 3.0 * eps) if hump.size else 3.0 * eps
     window = (X[steep] - half, X[steep] + half)
     sub = ax.inset_axes([0.05, 0.64, 0.5, 0.33])
     inside = (X >= window[0]) & (X <= window[1])
@@ -141,7 +141,7 @@ def _inset(ax, result, X: np.ndarray, colors: dict) -> None:
             keep = (field.x >= window[0]) & (field.x <= window[1])
             sub.plot(field.x[keep], row[keep], ls="--", lw=1.0, color=colors[method])
     sub.set_xlim(*window)
-    sub.set_title(f"t = {run.t[k]:g} ({_shock_note(result.shock)})", fontsize=7)
+    sub.set_title(f"t = {run.t[k]:.4g} ({_shock_note(result.shock)})", fontsize=7)
     sub.tick_params(labelsize=6)
 
 
@@ -171,7 +171,7 @@ def spacetime(result) -> Figure:
     fig.colorbar(mesh, ax=ax, label="strain $y_n$")
     shock = result.shock
     if shock is not None:
-        span = f"(record ends at t = {t[-1]:g})"
+        span = f"(record ends at t = {t[-1]:.4g})"
         if shock.predicted is not None and math.isfinite(shock.predicted):
             beyond = "" if shock.predicted <= t[-1] else " " + span
             ax.axhline(shock.predicted, color=PREDICTED_GREY, lw=2.0,
@@ -288,3 +288,45 @@ def scores_over_time(result) -> Figure:
     for ax in axes[len(points):]:
         ax.set_visible(False)
     return fig
+
+
+def scene_figures(result) -> dict[str, tuple[Figure, str]]:
+    """The figures of one result that it holds the data for: name -> (figure, caption).
+
+    ``profiles`` (needs the lattice), ``spacetime`` (its space-time record), ``scores``
+    (a score record with finite ``t`` and ``value``), in this order.
+    """
+    run, name = result.lattice, result.scene.name
+    wanted = (
+        ("profiles", run is not None, profiles,
+         "strain profiles, lattice (black) and continuum (dashed), offset by time"),
+        ("spacetime", run is not None and getattr(run, "record_t", None) is not None,
+         spacetime, "space-time strain with the predicted shock time (grey) and the "
+                    "numerical ones (dashed)"),
+        ("scores", bool(score_series(result.scores)), scores_over_time, "scores against time"),
+    )
+    return {key: (make(result), f"{name}: {caption}")
+            for key, present, make, caption in wanted if present}
+
+
+def _sweep_rows(table: Sequence[dict], axis: str, log: bool) -> list[dict]:
+    """The rows of the sweeps along ``axis`` (rows grouped by ``"figure"`` when given)."""
+    groups: dict = {}
+    for row in table:
+        if not log or float(row[axis]) > 0:
+            groups.setdefault(row.get("figure"), []).append(row)
+    return [r for rows in groups.values() if len({float(r[axis]) for r in rows}) > 1
+            for r in rows]
+
+
+def sweep_figures(table: Sequence[dict]) -> dict[str, tuple[Figure, str]]:
+    """Figs 3-4 of a shock-time table: ``shock_time_vs_p`` and (log-log)
+    ``shock_time_vs_delta0``, each drawn from the sweeps that vary that parameter."""
+    out = {}
+    for axis, log in (("p", False), ("delta0", True)):
+        rows = _sweep_rows(table, axis, log)
+        if rows:
+            out[f"shock_time_vs_{axis}"] = (
+                shock_time_vs(rows, axis, log=log),
+                f"shock time against {axis}: numerical (black squares), predicted (red circles)")
+    return out

@@ -210,11 +210,21 @@ def _shock_blocks(shock, eps: float, level: int = 2) -> list:
         blocks.append(Text(f"Numerical times are resolved to {_fmt(shock.resolution)} "
                            "in lattice time."))
     if shock.sensitivity:
-        keys = list(dict.fromkeys(k for rec in shock.sensitivity for k in rec))
         blocks += [Heading("Sensitivity of the numerical shock time", level + 1),
-                   Table(tuple(keys), tuple(tuple(_fmt(r.get(k)) for k in keys)
-                                            for r in shock.sensitivity))]
+                   _sensitivity_table(shock.sensitivity)]
     return blocks
+
+
+def _sensitivity_table(records: list) -> Table:
+    """``T_S`` of each detector setting (rows) against the noise tolerance ``tol``."""
+    keys = [k for k in dict.fromkeys(k for r in records for k in r) if k not in ("tol", "time")]
+    tols = sorted({r.get("tol") for r in records}, key=lambda t: (t is None, t or 0.0))
+    grid: dict[tuple, dict] = {}
+    for r in records:
+        grid.setdefault(tuple(r.get(k) for k in keys), {})[r.get("tol")] = r.get("time")
+    return Table((*keys, *(f"tol = {_fmt(t)}" for t in tols)),
+                 tuple((*map(_fmt, row), *(_fmt(cells.get(t)) for t in tols))
+                       for row, cells in grid.items()))
 
 
 def _scores_blocks(records: list, image: Image | None) -> list:
@@ -242,7 +252,7 @@ def _scores_blocks(records: list, image: Image | None) -> list:
         for r in records:
             table[(r["score"], r["method"])][figures.as_float(r.get("t"))] = r.get("value")
         blocks += [Heading("Over time", 3),
-                   Table(("score", "method", *(f"t = {t:g}" for t in cols)),
+                   Table(("score", "method", *(f"t = {t:.4g}" for t in cols)),
                          tuple((*key, *(_fmt(vals.get(t)) for t in cols))
                                for key, vals in table.items()))]
     if image is not None:
@@ -264,53 +274,34 @@ def _png(fig) -> bytes:
 
 # --- staging: all files complete before any is moved into place --------------------------
 
-class _Staging:
-    """A hidden temporary sibling of ``out``; :meth:`commit` moves its files into ``out``."""
-
-    def __init__(self, out: Path):
-        self.out = Path(out)
-        self.out.parent.mkdir(parents=True, exist_ok=True)
-        self.root = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.staging-",
-                                          dir=self.out.parent))
-        self.files: list[str] = []
-
-    def write(self, rel: str, data: bytes | str) -> None:
-        """Write ``data`` to ``rel`` inside the staging folder (atomically)."""
-        with atomic_path(self.root / rel) as tmp:
-            if isinstance(data, str):
-                tmp.write_text(data, encoding="utf-8")
-            else:
-                tmp.write_bytes(data)
-            os.chmod(tmp, 0o644)  # mkstemp creates 0600
-        self.files.append(rel)
-
-    def commit(self) -> list[Path]:
-        """Move every file into ``out``, the :data:`LAST` ones last; return their paths."""
-        order = sorted(self.files, key=lambda r: LAST.index(r) if r in LAST else -1)
-        paths = []
-        for rel in order:
-            target = self.out / rel
-            target.parent.mkdir(parents=True, exist_ok=True)
-            os.replace(self.root / rel, target)
-            paths.append(target)
-        return paths
-
-    def discard(self) -> None:
-        shutil.rmtree(self.root, ignore_errors=True)
-
-
 def _write_all(out, blocks: list, images: dict, files: dict, title: str) -> list[Path]:
-    stage = _Staging(Path(out).resolve())
+    """Write ``files`` (relative path -> str, bytes or a writer ``f(path)``), the figures
+    and the two pages into a hidden sibling of ``out``, then move them into ``out``, the
+    pages last (:data:`LAST`); the staging folder is removed whatever happens."""
+    out = Path(out).resolve()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
+    files = {**{f"figures/{name}": data for name, data in images.items()}, **files,
+             "report.html": render_html(blocks, images, title),
+             "report.md": render_markdown(blocks)}
     try:
-        for name, data in images.items():
-            stage.write(f"figures/{name}", data)
         for rel, data in files.items():
-            stage.write(rel, data() if callable(data) else data)
-        stage.write("report.html", render_html(blocks, images, title))
-        stage.write("report.md", render_markdown(blocks))
-        return stage.commit()
+            with atomic_path(stage / rel) as tmp:
+                if isinstance(data, str):
+                    tmp.write_text(data, encoding="utf-8")
+                elif isinstance(data, bytes):
+                    tmp.write_bytes(data)
+                else:
+                    data(tmp)
+                os.chmod(tmp, 0o644)  # mkstemp creates 0600
+        paths = []
+        for rel in sorted(files, key=lambda r: LAST.index(r) if r in LAST else -1):
+            (out / rel).parent.mkdir(parents=True, exist_ok=True)
+            os.replace(stage / rel, out / rel)
+            paths.append(out / rel)
+        return paths
     finally:
-        stage.discard()
+        shutil.rmtree(stage, ignore_errors=True)
 
 
 # --- the reports ------------------------------------------------------------------------
@@ -360,31 +351,14 @@ def fields_dataset(result):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def _netcdf(result) -> bytes:
-    ds = fields_dataset(result)
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "fields.nc"
-        ds.to_netcdf(path)
-        return path.read_bytes()
-
-
 def _result_blocks(result, images: dict, level: int, prefix: str,
                    toml_link: str) -> tuple[list, Image | None]:
-    """Scene, plan, shock time and figures of one result, and its scores figure (placed
-    by the caller); figures are drawn only for the data the result holds, into ``images``."""
-    name, run = result.scene.name, result.lattice
-    wanted = {"profiles": (run is not None, figures.profiles, "strain profiles, lattice "
-                           "(black) and continuum (dashed), offset by time"),
-              "spacetime": (run is not None and getattr(run, "record_t", None) is not None,
-                            figures.spacetime, "space-time strain with the predicted shock "
-                            "time (grey) and the numerical ones (dashed)"),
-              "scores": (bool(figures.score_series(result.scores)), figures.scores_over_time,
-                         "scores against time")}
+    """Scene, plan, shock time and figures of one result (rendered into ``images``), and
+    its scores figure, which the caller places."""
     shots = {}
-    for section, (present, make, caption) in wanted.items():
-        if present:
-            images[f"{prefix}{section}.png"] = _png(make(result))
-            shots[section] = Image(f"{prefix}{section}.png", f"{name}: {caption}")
+    for section, (fig, caption) in figures.scene_figures(result).items():
+        images[f"{prefix}{section}.png"] = _png(fig)
+        shots[section] = Image(f"{prefix}{section}.png", caption)
     blocks = _scene_blocks(result, toml_link, level)
     if result.plan is not None:
         blocks += [Heading("Plan", level), Items(tuple(result.plan.describe()))]
@@ -427,7 +401,7 @@ def write_report(result, out) -> list[Path]:
               "shock": result.shock, "scores": result.scores}
     files = {"scene.toml": result.scene.to_toml(),
              "scores.json": json.dumps(_plain(scores), indent=2, allow_nan=False) + "\n",
-             "fields.nc": lambda: _netcdf(result)}
+             "fields.nc": lambda path: fields_dataset(result).to_netcdf(path)}
     return _write_all(out, blocks, images, files, f"hertzshock report: {result.scene.name}")
 
 
@@ -443,7 +417,9 @@ def write_reproduce_report(sections: Sequence, table: Sequence[dict], out) -> li
     sections : sequence of SceneResult
         One per scene, in report order.
     table : sequence of dict
-        Records ``{"p", "delta0", "predicted", "numerical"}`` (lattice times).
+        Records with at least ``"p"``, ``"delta0"``, ``"predicted"``, ``"numerical"``
+        (lattice times), all keys shown; rows with the same ``"figure"`` form one sweep,
+        drawn against the parameter it varies.
     out : str or os.PathLike
 
     Returns
@@ -468,16 +444,12 @@ def write_reproduce_report(sections: Sequence, table: Sequence[dict], out) -> li
         if scores_image is not None:
             blocks += [Heading("Scores", 3), scores_image]
     if table:
+        keys = list(dict.fromkeys(k for row in table for k in row))
         blocks += [Heading("Shock time against p and delta0 (Figs 3-4)"),
-                   Table(("p", "delta0", "predicted", "numerical"),
-                         tuple(tuple(_fmt(r.get(k)) for k in ("p", "delta0", "predicted",
-                                                              "numerical")) for r in table))]
-        for axis, log in (("p", False), ("delta0", True)):
-            if len({float(r[axis]) for r in table if not log or float(r[axis]) > 0}) > 1:
-                name = f"shock_time_vs_{axis}.png"
-                images[name] = _png(figures.shock_time_vs(table, axis, log=log))
-                blocks.append(Image(name, f"shock time against {axis}: numerical "
-                                          "(black squares), predicted (red circles)"))
+                   Table(tuple(keys), tuple(tuple(_fmt(r.get(k)) for k in keys) for r in table))]
+        for name, (fig, caption) in figures.sweep_figures(table).items():
+            images[f"{name}.png"] = _png(fig)
+            blocks.append(Image(f"{name}.png", caption))
     run_versions = sections[0].versions if sections else versions()
     blocks += _dict_table("Versions", run_versions, ("package", "version"))
     files["shock_times.json"] = json.dumps(_plain({"table": list(table),

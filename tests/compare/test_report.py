@@ -187,6 +187,8 @@ def test_report_markdown_sections_and_links(written):
         assert heading in md
     assert "theta=0.1, tol=1e-06" in md  # the detector's parameters beside its time
     assert "-6.4 %" in md  # 95 against 101.45
+    assert "| detector | theta | tol = 1e-08 | tol = 1e-06 |" in md  # T_S against the tolerance
+    assert "| hump | 0.1 | — | 95 |" in md
     for name in ("profiles", "spacetime", "scores"):
         assert f"](figures/{name}.png)" in md
     assert "lattice: yoshida4 to t = 50" in md
@@ -229,24 +231,38 @@ def test_report_failure_midway_leaves_no_report(tmp_path, monkeypatch, full):
 def test_report_failure_keeps_the_previous_report(tmp_path, monkeypatch, full):
     before = report.write_report(full, tmp_path / "out")
     old = {p: p.read_bytes() for p in before}
-    monkeypatch.setattr(report, "_netcdf", lambda result: 1 / 0)
+    monkeypatch.setattr(report, "fields_dataset", lambda result: 1 / 0)
     with pytest.raises(ZeroDivisionError):
         report.write_report(make_result(scores=False), tmp_path / "out")
     assert {p: p.read_bytes() for p in before} == old
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 
-def test_reproduce_report_sections_and_figures(tmp_path, full):
-    table = [{"p": p, "delta0": d, "predicted": 100 / p, "numerical": 95 / p}
-             for p in (0.5, 1.5) for d in (0.0, 0.001, 0.01)]
+def test_reproduce_report_sections_and_figures(tmp_path, full, monkeypatch):
+    table = ([{"figure": f"fig3{k}", "p": p, "delta0": d, "predicted": 100 / p,
+               "numerical": 95 / p, "degenerate": False}
+              for k, d in (("a", 0.001), ("b", 0.01)) for p in (0.5, 1.5, 2.0)]
+             + [{"figure": f"fig4{k}", "p": p, "delta0": d, "predicted": 50 + d,
+                 "numerical": 45 + d, "degenerate": d == 0}
+                for k, p in (("a", 0.5), ("b", 1.5)) for d in (0.0, 0.001, 0.01)])
+    drawn = {}
+    draw = figures.shock_time_vs
+
+    def spy(rows, axis, log=False):
+        drawn[axis] = {r["figure"] for r in rows}
+        return draw(rows, axis, log=log)
+
+    monkeypatch.setattr(figures, "shock_time_vs", spy)
     other = types.SimpleNamespace(**{**vars(full), "scores": []})
     paths = report.write_reproduce_report([full, other], table, tmp_path)
+    assert drawn == {"p": {"fig3a", "fig3b"}, "delta0": {"fig4a", "fig4b"}}  # each sweep once
     names = {str(p.relative_to(tmp_path)) for p in paths}
     assert {"figures/pulse_p1.5_profiles.png", "figures/pulse_p1.5__spacetime.png",
             "figures/shock_time_vs_p.png", "figures/shock_time_vs_delta0.png",
             "scenes/pulse_p1.5.toml", "scenes/pulse_p1.5_.toml", "shock_times.json"} <= names
     md = (tmp_path / "report.md").read_text()
     assert md.count("## pulse_p1.5") == 2 and "## Shock time against p and delta0" in md
+    assert "| figure | p | delta0 | predicted | numerical | degenerate |" in md
     page = (tmp_path / "report.html").read_text()
     assert page.count("data:image/png;base64,") == sum(n.endswith(".png") for n in names) == 7
     assert json.loads((tmp_path / "shock_times.json").read_text())["table"][0]["p"] == 0.5
