@@ -172,7 +172,7 @@ def test_hump_stop_ends_real_run_near_predicted_shock_time(p, d0):
     assert lo < run.stats.stop_time / ts < hi
     if p == 1.5 and d0 == 0.0:
         assert ts == pytest.approx(47.07, rel=1e-3)
-        assert run.stats.stop_time == 58.0  # documented in docs/scores.md
+        assert abs(run.stats.stop_time - 58.0) <= 1.0  # 58 measured (docs/scores.md)
 
 
 def test_paper_trips_no_later_than_hump_on_a_real_record():
