@@ -86,12 +86,16 @@ class Items:
 @dataclasses.dataclass(frozen=True)
 class Code:
     text: str
+    summary: str = ""  # HTML: folded under this summary line when given
 
     def md(self):
         return f"```\n{self.text.rstrip()}\n```"
 
     def html(self, images):
-        return f"<pre><code>{html.escape(self.text.rstrip())}</code></pre>"
+        pre = f"<pre><code>{html.escape(self.text.rstrip())}</code></pre>"
+        if not self.summary:
+            return pre
+        return f"<details><summary>{html.escape(self.summary)}</summary>{pre}</details>"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -186,7 +190,7 @@ def _scene_blocks(result, toml_link: str, level: int = 2) -> list:
     return [Heading("Scene", level),
             Items((f"name: {s.name}", f"p = {_fmt(s.p)}", f"delta0 = {_fmt(s.delta0)}",
                    f"eps = {_fmt(s.eps)}", f"resolved scene: {toml_link}")),
-            Code(s.to_toml())]
+            Code(s.to_toml(), "resolved scene (TOML)")]
 
 
 def _shock_blocks(shock, eps: float, level: int = 2) -> list:
@@ -198,11 +202,13 @@ def _shock_blocks(shock, eps: float, level: int = 2) -> list:
         note += f"; degenerate: {shock.reason}"
     rows = [("predicted", _fmt(pred), _fmt(None if pred is None else eps * pred), note, "—")]
     for name, t in shock.numerical.items():
+        found = math.isfinite(figures.as_float(t))
         rel = "—"
-        if pred is not None and t is not None and math.isfinite(pred) and pred != 0:
+        if found and pred is not None and math.isfinite(pred) and pred != 0:
             rel = f"{100 * (t - pred) / pred:+.1f} %"
-        rows.append((f"numerical ({name})", _fmt(t), _fmt(None if t is None else eps * t),
-                     _params(shock.detectors.get(name, {})), rel))
+        rows.append((f"numerical ({name})", _fmt(t) if found else "not reached",
+                     _fmt(eps * t) if found else "—", _params(shock.detectors.get(name, {})),
+                     rel))
     blocks = [Heading("Shock time", level),
               Table(("", "t (lattice)", "T = eps t", "method / parameters", "vs predicted"),
                     tuple(rows))]
@@ -228,36 +234,30 @@ def _sensitivity_table(records: list) -> Table:
 
 
 def _scores_blocks(records: list, image: Image | None) -> list:
+    """The latest record of each score and method, the values over time, the figure."""
     if not records:
         return []
+    latest = {}
+    for r in sorted(records, key=lambda r: np.nan_to_num(figures.as_float(r.get("t")),
+                                                          nan=-np.inf)):
+        latest[(r["score"], r["method"])] = r  # the last in time wins
     base = ("score", "method", "t", "value")
-    latest: dict[tuple, dict] = {}
-    for rec in records:
-        key = (rec["score"], rec["method"])
-        t = figures.as_float(rec.get("t"))
-        old = latest.get(key)
-        if old is None or not (figures.as_float(old.get("t")) >= t):
-            latest[key] = rec
-    rows = tuple((r["score"], r["method"], _fmt(r.get("t")), _fmt(r.get("value")),
-                  _params({k: v for k, v in r.items() if k not in base}))
-                 for r in latest.values())
     blocks = [Heading("Scores"), Heading("At the latest time", 3),
-              Table(("score", "method", "t", "value", "parameters"), rows)]
-    times = sorted({t for r in records if math.isfinite(t := figures.as_float(r.get("t")))})
+              Table(("score", "method", "t", "value", "parameters"),
+                    tuple((*key, _fmt(r.get("t")), _fmt(r.get("value")),
+                           _params({k: v for k, v in r.items() if k not in base}))
+                          for key, r in latest.items()))]
+    series = figures.score_series(records)
+    times = sorted({t for methods in series.values() for tv in methods.values() for t, _ in tv})
     if len(times) > 1:
-        pick = sorted({round(i) for i in np.linspace(0, len(times) - 1,
-                                                     min(MAX_TIME_COLUMNS, len(times)))})
-        cols = [times[i] for i in pick]
-        table = {key: {} for key in latest}
-        for r in records:
-            table[(r["score"], r["method"])][figures.as_float(r.get("t"))] = r.get("value")
+        picks = np.linspace(0, len(times) - 1, min(MAX_TIME_COLUMNS, len(times)))
+        cols = [times[i] for i in sorted({round(i) for i in picks})]
         blocks += [Heading("Over time", 3),
                    Table(("score", "method", *(f"t = {t:.4g}" for t in cols)),
-                         tuple((*key, *(_fmt(vals.get(t)) for t in cols))
-                               for key, vals in table.items()))]
-    if image is not None:
-        blocks.append(image)
-    return blocks
+                         tuple((score, method, *(_fmt(dict(tv).get(t)) for t in cols))
+                               for score, methods in series.items()
+                               for method, tv in methods.items()))]
+    return blocks + ([image] if image is not None else [])
 
 
 def _dict_table(title: str, d: dict, header: tuple) -> list:

@@ -192,6 +192,16 @@ def test_report_markdown_sections_and_links(written):
     for name in ("profiles", "spacetime", "scores"):
         assert f"](figures/{name}.png)" in md
     assert "lattice: yoshida4 to t = 50" in md
+    assert "| l2 | characteristics | 50 | 0.002 | norm=amplitude |" in md  # the latest time
+    assert "| l2 | characteristics | 0.001 | 0.0015 | 0.002 |" in md  # over time
+
+
+def test_report_detector_that_never_tripped(tmp_path, full):
+    shock = ShockTimes(predicted=math.inf, numerical={"paper": math.nan}, detectors={})
+    report.write_report(types.SimpleNamespace(**{**vars(full), "shock": shock}), tmp_path)
+    md = (tmp_path / "report.md").read_text()
+    assert "| numerical (paper) | not reached | — | — | — |" in md
+    assert json.loads((tmp_path / "scores.json").read_text())["shock"]["predicted"] == "inf"
 
 
 def test_report_html_is_self_contained(written):
