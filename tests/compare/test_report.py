@@ -276,3 +276,13 @@ def test_reproduce_report_sections_and_figures(tmp_path, full, monkeypatch):
     page = (tmp_path / "report.html").read_text()
     assert page.count("data:image/png;base64,") == sum(n.endswith(".png") for n in names) == 7
     assert json.loads((tmp_path / "shock_times.json").read_text())["table"][0]["p"] == 0.5
+
+
+def test_figures_leave_no_pyplot_state(full):
+    import matplotlib.pyplot as plt
+
+    before = plt.get_fignums()
+    for make in (figures.profiles, figures.spacetime, figures.scores_over_time):
+        make(full)
+    figures.scene_figures(full)
+    assert plt.get_fignums() == before
