@@ -19,21 +19,25 @@ $(STAMP): pyproject.toml
 	@command -v gfortran >/dev/null 2>&1 || { \
 	  echo "installing gfortran (clawpack builds from source)"; \
 	  apt-get update -qq && apt-get install -y -qq gfortran; }
-	@command -v chromium >/dev/null 2>&1 || { \
-	  echo "installing chromium (tests open report.html headless)"; \
-	  apt-get update -qq && apt-get install -y -qq chromium; }
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip setuptools wheel
 	$(BIN)/python -m pip install -q -e '.[dev]'
 	touch $(STAMP)
 
-demo: $(STAMP)
-	$(BIN)/python -m compare.demo --out $(OUT)
+# Chromium opens report.html in the tests; checked on every run, not behind the stamp,
+# so a machine set up before the browser test existed gets it too.
+browser:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  echo "installing chromium (tests open report.html headless)"; \
+	  apt-get update -qq && apt-get install -y -qq chromium; }
 
-test: $(STAMP)
+demo: $(STAMP)
+	$(BIN)/hertzshock reproduce --quick --out $(OUT)
+
+test: $(STAMP) browser
 	$(BIN)/python -m pytest -n 2 -q
 
-test-all: $(STAMP)
+test-all: $(STAMP) browser
 	$(BIN)/python -m pytest -n 2 -q -m ''
 
 bench: $(STAMP)

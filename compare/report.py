@@ -293,7 +293,6 @@ def _write_all(out, blocks: list, images: dict, files: dict, title: str) -> list
                     tmp.write_bytes(data)
                 else:
                     data(tmp)
-                os.chmod(tmp, 0o644)  # mkstemp creates 0600
         paths = []
         for rel in sorted(files, key=lambda r: LAST.index(r) if r in LAST else -1):
             (out / rel).parent.mkdir(parents=True, exist_ok=True)
