@@ -23,24 +23,18 @@ checked every ``interval`` time units).
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import asdict, dataclass
 from typing import ClassVar
 
 import numpy as np
 
+from ._registry import real, resolve
+
 __all__ = [
     "DETECTORS", "Detector", "Hump", "Paper", "get_detector", "sensitivity",
     "shock_time_from_record", "sign_changes",
 ]
-
-
-def _number(name: str, value: object) -> float:
-    if isinstance(value, bool | str | bytes) or not isinstance(
-            value, int | float | np.integer | np.floating):
-        raise TypeError(f"`{name}` must be a real number, got {value!r}")
-    return float(value)
 
 
 def sign_changes(strain, floor=0.0, mask=None) -> np.ndarray:
@@ -109,7 +103,7 @@ class Detector:
             raise ValueError(f"`min_changes` must be an integer >= 2 (a single hump has one "
                              f"sign change), got {m!r}")
         object.__setattr__(self, "min_changes", int(m))
-        iv = _number("interval", self.interval)
+        iv = real("interval", self.interval)
         if not (math.isfinite(iv) and iv > 0.0):
             raise ValueError(f"`interval` must be positive and finite, got {iv!r}; "
                              "allowed: 0 < interval < inf")
@@ -154,7 +148,7 @@ class Paper(Detector):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        tol = _number("tol", self.tol)
+        tol = real("tol", self.tol)
         if not 0.0 <= tol < 1.0:
             raise ValueError(f"`tol` must satisfy 0 <= tol < 1, got {tol!r}")
         object.__setattr__(self, "tol", tol)
@@ -188,7 +182,7 @@ class Hump(Paper):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        theta = _number("theta", self.theta)
+        theta = real("theta", self.theta)
         if not 0.0 <= theta < 1.0:
             raise ValueError(f"`theta` must satisfy 0 <= theta < 1, got {theta!r}")
         object.__setattr__(self, "theta", theta)
@@ -217,26 +211,7 @@ def get_detector(detector: str | type[Detector] | Detector = "hump", **params) -
     TypeError
         Parameters given with an instance, or a parameter the detector does not have.
     """
-    if isinstance(detector, Detector):
-        if params:
-            raise TypeError(f"parameters {sorted(params)} given with a configured "
-                            f"{detector.name!r} detector; pass it by name instead")
-        return detector
-    if isinstance(detector, type) and issubclass(detector, Detector):
-        cls = detector
-    elif isinstance(detector, str) and detector in DETECTORS:
-        cls = DETECTORS[detector]
-    else:
-        near = difflib.get_close_matches(str(detector), list(DETECTORS), n=1, cutoff=0.4)
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise ValueError(f"`detector` must be one of {tuple(DETECTORS)}, got "
-                         f"{detector!r}{hint}")
-    allowed = set(cls.__dataclass_fields__)
-    unknown = sorted(set(params) - allowed)
-    if unknown:
-        raise TypeError(f"detector {cls.name!r} has no parameter(s) {unknown}; "
-                        f"allowed: {sorted(allowed)}")
-    return cls(**params)
+    return resolve("detector", detector, DETECTORS, Detector, **params)
 
 
 def _record(t, strain) -> tuple[np.ndarray, np.ndarray]:

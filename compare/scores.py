@@ -23,7 +23,6 @@ over the pulse region :math:`R = \{n : |y_n| > \tau A \text{ or } |Y_n| > \tau A
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass, field
@@ -31,6 +30,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from ._registry import real, resolve
 from .align import Aligned
 
 __all__ = [
@@ -42,15 +42,8 @@ __all__ = [
 
 
 # -- validation helpers ------------------------------------------------------------------
-def _real(name: str, value: object) -> float:
-    if isinstance(value, bool | str | bytes) or not isinstance(
-            value, int | float | np.integer | np.floating):
-        raise TypeError(f"`{name}` must be a real number, got {value!r}")
-    return float(value)
-
-
 def _fraction(name: str, value: object, low_open: bool = False) -> float:
-    v = _real(name, value)
+    v = real(name, value)
     ok = (0.0 < v < 1.0) if low_open else (0.0 <= v < 1.0)
     if not ok:
         rng = f"0 < {name} < 1" if low_open else f"0 <= {name} < 1"
@@ -506,7 +499,7 @@ class OscillationEnergy(Score):
     cutoff: float = 8.0
 
     def __post_init__(self) -> None:
-        c = _real("cutoff", self.cutoff)
+        c = real("cutoff", self.cutoff)
         if not (math.isfinite(c) and c > 2.0):
             raise ValueError(f"`cutoff` must satisfy 2 < cutoff < inf (a wavelength in "
                              f"contacts), got {c!r}")
@@ -550,7 +543,7 @@ class Onset(Score):
             raise ValueError("`base` must be a per-time score, got 'onset'; allowed: "
                              f"{tuple(k for k in SCORES if k != 'onset')}")
         object.__setattr__(self, "base", base)
-        tol = _real("tolerance", self.tolerance)
+        tol = real("tolerance", self.tolerance)
         if not (math.isfinite(tol) and tol > 0.0):
             raise ValueError(f"`tolerance` must be positive and finite, got {tol!r}; "
                              "allowed: 0 < tolerance < inf")
@@ -595,25 +588,7 @@ def get_score(score: str | type[Score] | Score, **params) -> Score:
     TypeError
         A parameter the score does not have, or parameters given with an instance.
     """
-    if isinstance(score, Score):
-        if params:
-            raise TypeError(f"parameters {sorted(params)} given with a configured "
-                            f"{score.name!r} score; pass it by name instead")
-        return score
-    if isinstance(score, type) and issubclass(score, Score) and score.name:
-        cls = score
-    elif isinstance(score, str) and score in SCORES:
-        cls = SCORES[score]
-    else:
-        near = difflib.get_close_matches(str(score), list(SCORES), n=1, cutoff=0.4)
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise ValueError(f"`score` must be one of {tuple(SCORES)}, got {score!r}{hint}")
-    allowed = sorted(cls.__dataclass_fields__)
-    unknown = sorted(set(params) - set(allowed))
-    if unknown:
-        raise TypeError(f"score {cls.name!r} has no parameter(s) {unknown}; allowed: "
-                        f"{allowed}")
-    return cls(**params)
+    return resolve("score", score, SCORES, Score, **params)
 
 
 def evaluate(aligned: Aligned, scores: Iterable | Mapping | None = None) -> list[ScoreRecord]:
