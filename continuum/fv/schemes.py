@@ -449,9 +449,9 @@ class Muscl(FiniteVolume):
 
 
 @dataclass(frozen=True, kw_only=True)
-class WavePropagation(FiniteVolume):
+class WavePropagation(Godunov):
     """LeVeque's high-resolution wave-propagation scheme (what PyClaw's classic solver
-    runs): the Godunov flux plus a limited Lax-Wendroff correction, one forward step.
+    runs): the Godunov scheme plus a limited Lax-Wendroff correction, one forward step.
 
     .. math::
 
@@ -490,21 +490,11 @@ class WavePropagation(FiniteVolume):
             raise ValueError(_closest("limiter", self.limiter, LIMITERS))
         super().__post_init__()
 
-    @property
-    def cfl_limit(self) -> float:
-        """1: each wave crosses at most one cell per step."""
-        return 1.0
-
-    @property
-    def stepper(self) -> TimeStepper:
-        """Forward Euler: the correction carries the second order in time."""
-        return TIME_STEPPERS["euler"]
+    # cfl_limit (1) and the forward-Euler stepper are Godunov's: the Lax-Wendroff
+    # correction carries the second order in time.
 
     def describe(self) -> str:
         return f"wave_propagation (limiter={self.limiter!r})"
-
-    def interfaces(self, ext: np.ndarray, buf: None) -> np.ndarray:
-        return ext
 
     @staticmethod
     def sides(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
