@@ -1,9 +1,9 @@
 """Scoring reports of a scene (:func:`write_report`) and of ``hertzshock reproduce``
 (:func:`write_reproduce_report`), in Markdown and self-contained HTML.
 
-A report is first built as a short list of blocks (headings, text, tables, figures),
-rendered twice: ``report.md`` links ``figures/*.png``, ``report.html`` embeds the same
-PNGs as base64 and loads nothing from outside. Sections without data are left out.
+A report is first built as a short list of blocks (:mod:`compare.document`: headings,
+text, tables, figures), rendered twice: ``report.md`` links ``figures/*.png``,
+``report.html`` embeds the same PNGs as base64 and loads nothing from outside. Sections without data are left out.
 
 Atomicity: every file is written (with :func:`compare._io.atomic_path`) into a hidden
 staging folder beside ``out``; only when all files are complete are they moved into
@@ -15,9 +15,7 @@ are left in place.
 
 from __future__ import annotations
 
-import base64
 import dataclasses
-import html
 import io
 import json
 import math
@@ -32,6 +30,7 @@ import numpy as np
 
 from . import figures
 from ._io import atomic_path, versions
+from .document import Code, Heading, Image, Items, Table, Text, render_html, render_markdown
 
 __all__ = ["fields_dataset", "write_report", "write_reproduce_report"]
 
@@ -39,118 +38,6 @@ __all__ = ["fields_dataset", "write_report", "write_reproduce_report"]
 MAX_TIME_COLUMNS = 8
 #: Files moved into place last, in this order: their presence means a complete report.
 LAST = ("report.html", "report.md")
-CSS = """body{font-family:system-ui,sans-serif;max-width:62rem;margin:2rem auto;padding:0 1rem;
-color:#222;line-height:1.45}h1,h2,h3{line-height:1.2}table{border-collapse:collapse;
-margin:.5rem 0 1rem}th,td{border:1px solid #ccc;padding:.25rem .6rem;text-align:left}
-th{background:#f2f2f2}td.num{text-align:right;font-variant-numeric:tabular-nums}
-pre{background:#f6f6f6;padding:.6rem;overflow-x:auto}figure{margin:1rem 0}
-img{max-width:100%;height:auto;border:1px solid #eee}figcaption{color:#555;font-size:.9rem}"""
-
-
-# --- the document: blocks, each rendered to Markdown (md) and to HTML (html) ------------
-
-@dataclasses.dataclass(frozen=True)
-class Heading:
-    text: str
-    level: int = 2
-
-    def md(self):
-        return f"{'#' * self.level} {self.text}"
-
-    def html(self, images):
-        return f"<h{self.level}>{html.escape(self.text)}</h{self.level}>"
-
-
-@dataclasses.dataclass(frozen=True)
-class Text:
-    text: str
-
-    def md(self):
-        return self.text
-
-    def html(self, images):
-        return f"<p>{_inline(self.text)}</p>"
-
-
-@dataclasses.dataclass(frozen=True)
-class Items:
-    lines: tuple
-
-    def md(self):
-        return "\n".join(f"- {line}" for line in self.lines)
-
-    def html(self, images):
-        return "<ul>" + "".join(f"<li>{_inline(x)}</li>" for x in self.lines) + "</ul>"
-
-
-@dataclasses.dataclass(frozen=True)
-class Code:
-    text: str
-    summary: str = ""  # HTML: folded under this summary line when given
-
-    def md(self):
-        return f"```\n{self.text.rstrip()}\n```"
-
-    def html(self, images):
-        pre = f"<pre><code>{html.escape(self.text.rstrip())}</code></pre>"
-        if not self.summary:
-            return pre
-        return f"<details><summary>{html.escape(self.summary)}</summary>{pre}</details>"
-
-
-@dataclasses.dataclass(frozen=True)
-class Table:
-    header: tuple
-    rows: tuple
-
-    def md(self):
-        rows = [[str(c).replace("|", "\\|") for c in r] for r in (self.header, *self.rows)]
-        lines = ["| " + " | ".join(r) + " |" for r in rows]
-        return "\n".join([lines[0], "|" + "---|" * len(self.header), *lines[1:]])
-
-    def html(self, images):
-        head = "".join(f"<th>{html.escape(str(c))}</th>" for c in self.header)
-        body = "".join("<tr>" + "".join(f"<td{' class=num' * _is_number(c)}>{_inline(c)}</td>"
-                                        for c in row) + "</tr>" for row in self.rows)
-        return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
-
-
-@dataclasses.dataclass(frozen=True)
-class Image:
-    name: str  # file name under figures/
-    caption: str
-
-    def md(self):
-        return f"![{self.caption}](figures/{self.name})\n\n*{self.caption}*"
-
-    def html(self, images):
-        data, cap = base64.b64encode(images[self.name]).decode("ascii"), html.escape(self.caption)
-        return (f'<figure><img src="data:image/png;base64,{data}" alt="{cap}">'
-                f"<figcaption>{cap}</figcaption></figure>")
-
-
-def _inline(text) -> str:
-    """Escaped HTML of one line of text, its Markdown links ``[a](b)`` as anchors."""
-    return re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r'<a href="\2">\1</a>', html.escape(str(text)))
-
-
-def _is_number(text) -> bool:
-    return bool(re.fullmatch(r"[-+]?(\d|inf|nan)[\d.e+-]*( %)?", str(text)))
-
-
-def render_markdown(blocks: Sequence) -> str:
-    """The blocks as Markdown (figures linked under ``figures/``)."""
-    return "\n\n".join(b.md() for b in blocks) + "\n"
-
-
-def render_html(blocks: Sequence, images: dict[str, bytes], title: str) -> str:
-    """The blocks as one self-contained HTML page (figures embedded as base64 PNG)."""
-    body = "\n".join(b.html(images) for b in blocks)
-    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-            f"<title>{html.escape(title)}</title><style>{CSS}</style></head>\n"
-            f"<body>\n{body}\n</body></html>\n")
-
-
 # --- numbers and records ---------------------------------------------------------------
 
 def _fmt(value) -> str:
