@@ -3,7 +3,8 @@
 
 A report is first built as a short list of blocks (:mod:`compare.document`: headings,
 text, tables, figures), rendered twice: ``report.md`` links ``figures/*.png``,
-``report.html`` embeds the same PNGs as base64 and loads nothing from outside. Sections without data are left out.
+``report.html`` embeds the same PNGs as base64 and loads nothing from outside. Sections
+without data are left out.
 
 Atomicity: every file is written (with :func:`compare._io.atomic_path`) into a hidden
 staging folder beside ``out``; only when all files are complete are they moved into
