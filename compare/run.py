@@ -106,8 +106,8 @@ def _scores(scene, pl, run, fields) -> tuple[dict, list]:
 
     aligned, records = {}, []
     for method, field in fields.items():
-        keep = np.isin(run.t * scene.eps, field.t) | np.isclose(
-            run.t[:, None] * scene.eps, field.t[None, :], rtol=1e-12, atol=0).any(axis=1)
+        keep = np.isclose(run.t[:, None] * scene.eps, field.t[None, :], rtol=1e-12,
+                          atol=1e-300).any(axis=1)
         sub = dataclasses.replace(run, t=run.t[keep], strain=run.strain[keep],
                                   velocity=run.velocity[keep], energy=run.energy[keep])
         aligned[method] = align(sub, field, scene.eps, amplitude=scene.initial["a"])
