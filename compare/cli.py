@@ -1,8 +1,8 @@
 """The ``hertzshock`` command line: thin, it parses, calls the public API, writes files.
 
-``reproduce``, ``run``, ``shock-time``, ``methods``, ``bench lattice|continuum|fv`` and
-``demo``.  Bad input gives one clear line on stderr and exit code 2, a failed run one
-line and exit code 1, never a traceback.
+``reproduce``, ``run``, ``shock-time``, ``converge``, ``work-precision``, ``methods``,
+``bench lattice|continuum|fv`` and ``demo``.  Bad input gives one clear line on stderr
+and exit code 2, a failed run one line and exit code 1, never a traceback.
 """
 
 from __future__ import annotations
@@ -76,6 +76,27 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _study(args) -> int:
+    from . import study_report
+    from .studies import converge, work_precision
+
+    if args.command == "converge":
+        result = converge(args.scene, methods=args.methods, levels=args.levels)
+        paths = study_report.write_convergence(result, Path(args.out),
+                                               meta={"scene": args.scene})
+    else:
+        from .studies import shock_time_costs
+
+        result = work_precision(args.scene, methods=args.methods, levels=args.levels,
+                                repeats=args.repeats)
+        shock = None if args.no_shock_time else shock_time_costs(args.scene)
+        paths = study_report.write_work_precision(result, Path(args.out), shock=shock,
+                                                  meta={"scene": args.scene})
+    print(json.dumps([str(p) for p in paths]) if args.json else
+          f"{args.scene}: wrote {len(paths)} files to {args.out}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="hertzshock", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -90,6 +111,21 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_run)
+    for name, levels, text in (("converge", 4, "convergence study of a scene's methods"),
+                               ("work-precision", 5, "work-precision charts of a scene")):
+        c = sub.add_parser(name, help=f"{text} (Markdown, CSV, log-log PNG)")
+        c.add_argument("scene", help="a TOML file or a built-in scene name")
+        c.add_argument("--methods", nargs="+", help="solver/integrator names (default: all)")
+        c.add_argument("--levels", type=int, default=levels,
+                       help=f"resolutions per series, ratio 2 (default: {levels})")
+        c.add_argument("--out", default="out", help="output folder (default: out)")
+        c.add_argument("--json", action="store_true")
+        if name == "work-precision":
+            c.add_argument("--repeats", type=int, default=3,
+                           help="runs per resolution, minimum time kept (default: 3)")
+            c.add_argument("--no-shock-time", action="store_true",
+                           help="skip the cost-of-knowing-T_s chart")
+        c.set_defaults(func=_study)
     m = sub.add_parser("methods", help="list the registered methods")
     m.add_argument("--json", action="store_true")
     m.set_defaults(func=_methods)
