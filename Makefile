@@ -40,11 +40,10 @@ test: $(STAMP) browser
 test-all: $(STAMP) browser
 	$(BIN)/python -m pytest -n 2 -q -m ''
 
+# Every target's ratio side by side, against benchmarks/baseline.json (~4 min here);
+# `make bench BENCH_ARGS=--quick` for the smoke run (~2 min). Raw records: $(OUT)/bench-*.jsonl.
 bench: $(STAMP)
-	mkdir -p $(OUT)
-	$(BIN)/python -m lattice.bench --json | tee $(OUT)/bench-lattice.jsonl
-	$(BIN)/python -m continuum.bench | tee $(OUT)/bench-continuum.jsonl
-	$(BIN)/python -m continuum.fv.bench | tee $(OUT)/bench-fv.jsonl
+	$(BIN)/python benchmarks/run.py --out $(OUT)/bench.json $(BENCH_ARGS)
 
 lint: $(STAMP)
 	$(BIN)/ruff check lattice continuum compare tests
