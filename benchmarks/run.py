@@ -383,6 +383,11 @@ def _load() -> list[float]:
     return [round(x, 2) for x in os.getloadavg()]
 
 
+def loaded(before: Sequence[float], after: Sequence[float], nproc: int) -> bool:
+    """Whether the 1-minute load average exceeded the core count at either end of the run."""
+    return max(before[0], after[0]) > nproc
+
+
 def load_baseline(path: Path, mode: str) -> tuple[dict[str, float | None], dict]:
     """The baseline's ratios for ``mode`` (``"full"`` or ``"quick"``) and its metadata."""
     if not path.exists():
@@ -438,6 +443,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "machine": here,
         "load_average_1_5_15_min": {"before": load_before, "after": load_after},
         "seconds": {k: round(v, 1) for k, v in seconds.items()},
+        "loaded": loaded(load_before, load_after, here["nproc"]),
         "default_tolerance": TOLERANCE,
         "note": args.note,
     }
@@ -453,6 +459,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"baseline ({mode}) written to {args.baseline}")
     print(f"wrote {args.out}; {sum(seconds.values()):.0f} s; load average {load_before} "
           f"-> {load_after}")
+    if loaded(load_before, load_after, here["nproc"]):
+        print(f"note: the machine was loaded (1-min load average above its {here['nproc']} "
+              "cores): expect noise beyond the tolerances, rerun before trusting a regression")
     print(summary(rows))
     return 0
 

@@ -215,3 +215,8 @@ def test_main_writes_json_reports_regressions_and_returns_zero(tmp_path, monkeyp
     written = json.loads(out.read_text())
     assert written["summary"] == last and (out.parent / "bench-lattice.jsonl").exists()
     assert any(row["regression"] for row in written["rows"])
+
+
+def test_loaded_compares_the_one_minute_load_with_the_cores():
+    assert run.loaded([2.5, 1.0, 1.0], [1.0, 1.0, 1.0], nproc=2)
+    assert not run.loaded([1.9, 3.0, 3.0], [2.0, 3.0, 3.0], nproc=2)
