@@ -21,7 +21,8 @@ from matplotlib.ticker import NullFormatter
 from ._io import atomic_path, versions
 from .studies.series import TARGETS, StudyResult, cost_of_accuracy
 
-__all__ = ["convergence_figure", "convergence_markdown", "cost_markdown", "records_csv",
+__all__ = ["convergence_figure", "convergence_markdown", "cost_markdown", "read_csv",
+           "records_csv", "shock_csv",
            "work_precision_figure", "write_convergence", "write_work_precision"]
 
 FIELDS = ("case", "family", "method", "resolution_kind", "resolution", "h", "time",
@@ -52,6 +53,31 @@ def records_csv(result: StudyResult, path) -> Path:
         w.writeheader()
         for r in result.records:
             w.writerow({k: r.get(k) for k in FIELDS})
+    return Path(path)
+
+
+def read_csv(path) -> list[dict]:
+    """The records of a study's CSV (numbers as floats, empty as NaN), to replot it."""
+    text = {"case", "family", "method", "resolution_kind", "reference", "status"}
+    out = []
+    with open(path, newline="") as fh:
+        for row in csv.DictReader(fh):
+            out.append({k: v if k in text else (float(v) if v not in ("", "None")
+                                                else math.nan) for k, v in row.items()})
+    return out
+
+
+SHOCK_FIELDS = ("family", "method", "resolution", "estimate", "exact", "error", "seconds",
+                "gap_to_prediction", "status")
+
+
+def shock_csv(records: Sequence[dict], path) -> Path:
+    """Write the cost-of-knowing-T_s records to ``path`` (atomically)."""
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=SHOCK_FIELDS, extrasaction="ignore")
+        w.writeheader()
+        for r in records:
+            w.writerow({k: r.get(k) for k in SHOCK_FIELDS})
     return Path(path)
 
 
@@ -164,11 +190,16 @@ def work_precision_figure(result: StudyResult, family: str | None = None,
     groups: dict = {}
     for r in recs:
         groups.setdefault((r["case"], r["method"]), []).append(r)
-    multi = len({c for c, _ in groups}) > 1
-    for (case, m), s in groups.items():
+    cases = list(dict.fromkeys(c for c, _ in groups))
+    methods = list(dict.fromkeys(m for _, m in groups))
+    colors = [f"C{i % 10}" for i in range(len(methods))]
+    styles = ["-", "--", ":", "-."]
+    for (case, m), s in groups.items():  # colour: the method; line style: the case
         e = [r[result.metric] for r in s]
         t = [r["seconds"] for r in s]
-        ax.loglog(e, t, "o-", ms=3, label=f"{case}: {m}" if multi else m)
+        ax.loglog(e, t, "o", ls=styles[cases.index(case) % 4], ms=3,
+                  color=colors[methods.index(m)],
+                  label=f"{case}: {m}" if len(cases) > 1 else m)
     ax.set_xlabel(METRIC_LABEL[result.metric])
     ax.set_ylabel(f"seconds (solver only, min of {result.repeats})")
     ax.invert_xaxis()
@@ -210,8 +241,9 @@ def write_convergence(result: StudyResult, out, meta: dict | None = None) -> lis
 def write_work_precision(result: StudyResult, out, shock=None,
                          meta: dict | None = None) -> list[Path]:
     """``work_precision.md`` (tables and cost of accuracy), ``work_precision.csv`` and
-    ``wp_lattice.png``, ``wp_continuum.png`` (and ``wp_shock_time.png`` with ``shock``
-    records from :func:`compare.studies.shock_time_costs`) in ``out``."""
+    ``wp_lattice.png``, ``wp_continuum.png`` (and ``wp_shock_time.png``,
+    ``shock_time.csv`` with ``shock`` records from
+    :func:`compare.studies.shock_time_costs`) in ``out``."""
     out = Path(out)
     rows = cost_of_accuracy(result.records, metric=result.metric)
     text = convergence_markdown(result) + "\n" + cost_markdown(rows)
@@ -225,6 +257,7 @@ def write_work_precision(result: StudyResult, out, shock=None,
 
         text += "\n" + shock_markdown(shock)
         paths.append(_save(shock_time_figure(shock), out / "wp_shock_time.png"))
+        paths.append(shock_csv(shock, out / "shock_time.csv"))
     paths.append(_text(out / "work_precision.md", text))
     paths.append(_text(out / "study.json", _meta(result, meta)))
     return paths

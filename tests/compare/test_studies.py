@@ -20,7 +20,7 @@ from compare.studies import (
     toda_case,
     work_precision,
 )
-from compare.study_report import write_convergence, write_work_precision
+from compare.study_report import read_csv, write_convergence, write_work_precision
 
 
 @pytest.fixture(scope="module")
@@ -180,6 +180,9 @@ def test_writers_produce_tables_csv_and_figures(tmp_path):
     assert "| `verlet` | 2 |" in text and "Cost of accuracy" in text
     paths = write_work_precision(res, tmp_path / "w")
     assert (tmp_path / "w" / "wp_lattice.png").stat().st_size > 1000
+    back = read_csv(tmp_path / "w" / "work_precision.csv")
+    assert [r["l1"] for r in back] == pytest.approx([r["l1"] for r in res.records], rel=1e-12)
+    assert [r["method"] for r in back] == [r["method"] for r in res.records]
     assert not list((tmp_path / "w").glob(".*"))  # no temporary files left
 
 
