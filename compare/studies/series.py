@@ -188,6 +188,9 @@ def _split_methods(methods) -> tuple[tuple, tuple]:
     methods = (methods,) if isinstance(methods, str) else tuple(methods)
     known = [*SOLVERS, *INTEGRATORS]
     for m in methods:
+        if m == "auto":
+            raise ValueError("`methods` entry 'auto' is an alias of two integrators; name "
+                             f"them instead, allowed: {tuple(lattice_methods())}")
         if m not in known:
             near = difflib.get_close_matches(str(m), known, n=1, cutoff=0.4)
             hint = f"; did you mean {near[0]!r}?" if near else ""
@@ -300,6 +303,10 @@ def _study(kind, cases, *, methods, levels, repeats, warmup, cells, dt, metric, 
     repeats = _check_int("repeats", repeats, 1, 100)
     if metric not in METRICS:
         raise ValueError(f"`metric` must be one of {METRICS}, got {metric!r}")
+    if cells is not None:
+        cells = _check_int("cells", cells, 1, 10**8)
+    if dt is not None and not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
+        raise ValueError(f"`dt` must be a finite number with 0 < dt, got {dt!r}")
     options = dict(options or {})
     cont, latt = _split_methods(methods)
     records, orders = [], {}

@@ -160,6 +160,7 @@ def test_cost_of_accuracy_interpolates_log_log():
 @pytest.mark.parametrize(("kwargs", "match"), [
     ({"levels": 1}, "`levels`"), ({"repeats": 0}, "`repeats`"),
     ({"metric": "l3"}, "`metric`"), ({"methods": ["godunv"]}, "did you mean 'godunov'"),
+    ({"methods": ["auto"]}, "alias"), ({"cells": 0}, "`cells`"), ({"dt": -0.1}, "`dt`"),
 ])
 def test_converge_validates_its_parameters(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -214,3 +215,13 @@ def test_shock_time_costs_every_class_converges_towards_t_s():
     assert fv[1] < fv[0] < 1  # the refinement-pair detector closes in on T_s
     assert all(r["error"] > 0 and "gap_to_prediction" in r for r in by["lattice"])
     assert "| prediction | `characteristics` |" in shock_markdown(recs)
+
+
+def test_cli_work_precision_writes_charts(tmp_path, capsys):
+    out = tmp_path / "wp"
+    assert main(["work-precision", "fig2b", "--methods", "godunov", "verlet", "--levels",
+                 "2", "--repeats", "1", "--no-shock-time", "--out", str(out)]) == 0
+    names = {p.name for p in out.iterdir()}
+    assert {"work_precision.md", "work_precision.csv", "wp_lattice.png",
+            "wp_continuum.png"} <= names
+    assert "Cost of accuracy" in (out / "work_precision.md").read_text()
