@@ -225,3 +225,18 @@ def test_cli_work_precision_writes_charts(tmp_path, capsys):
     assert {"work_precision.md", "work_precision.csv", "wp_lattice.png",
             "wp_continuum.png"} <= names
     assert "Cost of accuracy" in (out / "work_precision.md").read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scene", ["fig1c", "fig2b"])
+def test_scene_study_orders_before_the_shock_match_the_declared(scene):
+    """The documented study (docs/studies.md), four levels: every finite-volume method
+    of ours and PyClaw's classic within 0.2 of its declared order before the shock,
+    every one first order (0.7..1.6) after it."""
+    methods = ["godunov", "muscl", "wave_propagation", "clawpack"]
+    res = converge(continuum_cases(Scene.load(scene)), methods=methods, levels=4)
+    for m in methods:
+        before, after = res.orders["before"][m], res.orders["after"][m]
+        print(scene, m, before.pairwise, after.fitted)
+        assert before.pairwise[-1] == pytest.approx(before.declared, abs=0.2), m
+        assert 0.7 < after.fitted < 1.6, m
