@@ -16,31 +16,25 @@ from pathlib import Path
 
 import numpy as np
 
-from lattice import Chain, Hertz, State, simulate
+from lattice import simulate
 
 from ._io import atomic_path, versions
+from .bridge import lattice_setup
+from .plan import plan
 
 P, A, B, EPS = 1.5, 0.01, 0.3, 1.0
 PRECOMPRESSIONS = (0.0, 0.001, 0.01)
 
 
-def predicted_shock_time(p, d0, a=A, b=B):
-    """T_s of the continuum (characteristics); None while the continuum is unavailable."""
-    try:
-        from continuum import Flux, Sech, shock_time
-    except ImportError:
-        return None
-    return float(shock_time(Flux(p=p, delta0=d0), Sech(a=a, b=b)).time)
+def _scene(d0: float, sites: int):
+    """The demo's runs as scenes: the bridge builds the chain and the moving pulse."""
+    from .scene import Scene
 
-
-def pulse_state(chain: Chain, center: float):
-    law = chain.law
-    n = chain.contacts.astype(float)
-    z = np.clip(B * EPS * (n - center), -700, 700)
-    y0 = A / np.cosh(z)
-    dy = -B * np.tanh(z) * y0
-    phi = np.sqrt(law.p) * (law.delta0 + y0) ** ((law.p - 1) / 2)
-    return State.from_strain(chain, y0, -EPS * phi * dy)
+    return Scene.from_dict({
+        "name": f"demo_d0={d0:g}", "material": {"p": P, "delta0": d0},
+        "initial": {"a": A, "b": B, "eps": EPS, "center": sites / 5 * EPS},
+        "chain": {"sites": sites}, "outputs": {"shock_time": "predicted"},
+    }, source="compare.demo")
 
 
 def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
@@ -55,9 +49,10 @@ def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
                              constrained_layout=True)
     datasets = {}
     for ax, d0 in zip(axes, tqdm(PRECOMPRESSIONS, desc="demo runs"), strict=True):
-        chain = Chain(law=Hertz(p=P, delta0=d0), sites=sites, boundary="fixed")
-        result = simulate(chain, pulse_state(chain, center=sites / 5), [t_end], record=record)
-        ts = predicted_shock_time(P, d0)
+        pl = plan(_scene(d0, sites))
+        chain, state = lattice_setup(pl.scene, pl)
+        result = simulate(chain, state, [t_end], record=record)
+        ts = pl.t_s
         mesh = ax.pcolormesh(result.n, result.record_t, result.record_strain, shading="auto",
                              cmap="viridis")
         if ts is not None:
