@@ -21,7 +21,6 @@ Guard rails around PyClaw's traps (SCIENCE.md section 5):
 
 from __future__ import annotations
 
-import math
 import time as _time
 from dataclasses import dataclass
 from typing import ClassVar
@@ -31,7 +30,7 @@ import numpy as np
 from .errors import CFLError, IncompleteRunError, NonFiniteError
 from .flux import Flux
 from .riemann import osher_flux
-from .solver import Outcome, Solver
+from .solver import Outcome, Solver, speed_bound
 
 __all__ = ["ClawResult", "Clawpack", "SharpClaw", "load_pyclaw", "run_pyclaw"]
 
@@ -162,10 +161,7 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
     state.q[0, :] = q_init
     solution = pyclaw.Solution(state, domain)
     dx = (x_max - x_min) / q0.size
-    speed = float(np.max(np.abs(flux.df(q0))))
-    if not math.isfinite(speed):
-        raise CFLError("the largest characteristic speed of the initial data is infinite "
-                       "(p < 1 at zero precompression); use a floor (theta) or d0 > 0")
+    speed = speed_bound(flux, float(q0.min()), float(q0.max()), kind)
     budget = int(10 * (times[-1] * speed / (cfl * dx)) + 1000) if max_steps is None \
         else int(max_steps)
     solver.max_steps = budget

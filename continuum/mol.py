@@ -28,8 +28,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from .errors import CFLError, NonFiniteError
-from .solver import Outcome, Solver
+from .errors import NonFiniteError
+from .solver import Outcome, Solver, speed_bound
 
 __all__ = ["PyPDE"]
 
@@ -109,10 +109,7 @@ class PyPDE(Solver):
         import pde.solvers
 
         q0 = profile.cell_averages(grid.edges)
-        speed = max(abs(float(flux.df(np.min(q0)))), abs(float(flux.df(np.max(q0)))))
-        if not math.isfinite(speed):
-            raise CFLError("the largest characteristic speed of the initial data is "
-                           "infinite (p < 1 at zero precompression); use theta or d0 > 0")
+        speed = speed_bound(flux, float(q0.min()), float(q0.max()), self.name)
         periodic = self.boundary == "periodic"
         pgrid = pde.CartesianGrid([[grid.x_min, grid.x_max]], [grid.cells], periodic=periodic)
         field = pde.ScalarField(pgrid, q0.copy())

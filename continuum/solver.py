@@ -10,6 +10,7 @@ a method only computes.
 from __future__ import annotations
 
 import importlib.util
+import math
 import time as _time
 from abc import ABC, abstractmethod
 from dataclasses import asdict
@@ -21,7 +22,7 @@ from .field import ContinuumField, FieldStats
 from .flux import CappedFlux, Flux
 from .profiles import Profile
 
-__all__ = ["Outcome", "Solver", "as_times", "flux_meta"]
+__all__ = ["Outcome", "Solver", "as_times", "flux_meta", "speed_bound"]
 
 
 def as_times(times: object) -> np.ndarray:
@@ -42,6 +43,25 @@ def flux_meta(flux: Flux | CappedFlux) -> dict:
     if isinstance(flux, CappedFlux):
         meta["level"] = flux.level
     return meta
+
+
+def speed_bound(flux, lo: float, hi: float, who: str) -> float:
+    """Largest ``|f'|`` over states in ``[lo, hi]`` (``|f'|`` is monotone in ``Y``).
+
+    Raises
+    ------
+    CFLError
+        The speed is unbounded (infinite): p < 1 at ``delta0 + Y = 0``.
+    """
+    from .errors import CFLError
+
+    speed = float(np.abs(flux.df(np.array((lo, hi), dtype=float))).max())
+    if not math.isfinite(speed):
+        raise CFLError(
+            f"{who}: the characteristic speed of the states in [{lo!r}, {hi!r}] is unbounded "
+            "(infinite at delta0 + Y = 0 for p < 1); cap it with theta (a CappedFlux) or "
+            "use delta0 > 0")
+    return speed
 
 
 class Outcome:

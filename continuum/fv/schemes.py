@@ -25,7 +25,6 @@ right for ``-1``; zero gradient downstream).
 from __future__ import annotations
 
 import difflib
-import math
 import time as _time
 from abc import abstractmethod
 from dataclasses import dataclass
@@ -34,9 +33,9 @@ from typing import ClassVar
 import numpy as np
 
 from .._checks import finite, optional_fraction, positive
-from ..errors import CFLError, ContactLossError, IncompleteRunError, NonFiniteError
+from ..errors import ContactLossError, IncompleteRunError, NonFiniteError
 from ..flux import CappedFlux, Flux
-from ..solver import Outcome, Solver
+from ..solver import Outcome, Solver, speed_bound
 from . import _kernels as K
 from .grid import Grid
 from .limiters import LIMITERS
@@ -290,13 +289,7 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
                     )
                 if inflow is not None:
                     lo, hi = min(lo, inflow), max(hi, inflow)
-                speed = float(np.abs(flux.df(np.array((lo, hi)))).max())  # |f'| monotone
-                if not math.isfinite(speed):
-                    raise CFLError(
-                        f"{scheme.name}: the characteristic speed of the states in "
-                        f"[{lo!r}, {hi!r}] is unbounded (p < 1 at delta0 + Y = 0); cap it "
-                        "with a CappedFlux (theta)"
-                    )
+                speed = speed_bound(flux, lo, hi, scheme.name)
                 dt = scheme.cfl * dx / speed if speed > 0.0 else target - t
                 if t + dt >= target:
                     dt, t_new = target - t, float(target)
