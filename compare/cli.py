@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -18,6 +19,26 @@ BENCHES = {"lattice": "lattice.bench", "continuum": "continuum.bench",
            "fv": "continuum.fv.bench"}
 #: Commands that own their argument parsing (module entry points).
 PASSTHROUGH = {"shock-time": "continuum.shock_time.cli", "demo": "compare.demo"}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line (no usage block): ``prog: error: ...``."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
+
+
+def _out(path) -> Path:
+    """The output folder, checked before any work: a folder, or one that can be created."""
+    out = Path(path)
+    probe = out
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+        why = "not a folder" if not probe.is_dir() else "not writable"
+        raise ValueError(f"`--out` = {str(path)!r}: {str(probe)!r} is {why}; allowed: a "
+                         "writable folder (created if missing)")
+    return out
 
 
 def _methods(args) -> int:
@@ -56,8 +77,9 @@ def _run(args) -> int:
     if scene.is_sweep:
         raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock reproduce` (or "
                          "--dry-run to see its points)")
+    out = _out(args.out)
     result = run(scene)
-    paths = result.write(Path(args.out))
+    paths = result.write(out)
     summary = {"scene": scene.name, "written": [str(p) for p in paths],
                "shock": None if result.shock is None else {
                    "predicted": result.shock.predicted, **result.shock.numerical},
@@ -70,7 +92,7 @@ def _run(args) -> int:
 def _reproduce(args) -> int:
     from .reproduce import reproduce
 
-    paths = reproduce(Path(args.out), quick=args.quick, progress=not args.json)
+    paths = reproduce(_out(args.out), quick=args.quick, progress=not args.json)
     print(json.dumps([str(p) for p in paths]) if args.json else
           f"wrote {len(paths)} files to {args.out}")
     return 0
@@ -80,9 +102,10 @@ def _study(args) -> int:
     from . import study_report
     from .studies import converge, work_precision
 
+    out = _out(args.out)
     if args.command == "converge":
         result = converge(args.scene, methods=args.methods, levels=args.levels)
-        paths = study_report.write_convergence(result, Path(args.out),
+        paths = study_report.write_convergence(result, out,
                                                meta={"scene": args.scene})
     else:
         from .studies import shock_time_costs
@@ -90,7 +113,7 @@ def _study(args) -> int:
         result = work_precision(args.scene, methods=args.methods, levels=args.levels,
                                 repeats=args.repeats)
         shock = None if args.no_shock_time else shock_time_costs(args.scene)
-        paths = study_report.write_work_precision(result, Path(args.out), shock=shock,
+        paths = study_report.write_work_precision(result, out, shock=shock,
                                                   meta={"scene": args.scene})
     print(json.dumps([str(p) for p in paths]) if args.json else
           f"{args.scene}: wrote {len(paths)} files to {args.out}")
@@ -98,7 +121,7 @@ def _study(args) -> int:
 
 
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="hertzshock", description=__doc__)
+    ap = _Parser(prog="hertzshock", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("reproduce", help="the paper's figures 1-4 and a shock-time table")
     r.add_argument("--quick", action="store_true", help="coarser, fewer sweep points")
@@ -162,6 +185,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (LatticeError, ContinuumError) as exc:
         print(f"hertzshock: run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
+    except OSError as exc:  # an output folder or file that cannot be written
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"hertzshock: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("hertzshock: interrupted", file=sys.stderr)
         return 130

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import time as _time
 
 import numpy as np
@@ -118,6 +119,9 @@ def _scores(scene, pl, run, fields) -> tuple[dict, list]:
 
 def run(scene: Scene | str) -> SceneResult:
     """Run ``scene`` (a :class:`Scene`, a path or a built-in name) as planned."""
+    if not isinstance(scene, Scene | str | os.PathLike):
+        raise TypeError("`scene` must be a Scene, a scene file or a built-in scene name, got "
+                        f"{scene!r}")
     if not isinstance(scene, Scene):
         scene = Scene.load(scene)
     if scene.is_sweep:

@@ -50,8 +50,8 @@ def _integer(lo):
 
 
 def _choice(*allowed):
-    def check(v):
-        if v not in allowed:
+    def check(v):  # the type too: true is not 1, 1.0 is not 1
+        if not any(type(v) is type(a) and v == a for a in allowed):
             raise ValueError("one of " + ", ".join(repr(a) for a in allowed))
         return v
     return check
@@ -170,10 +170,12 @@ def _values(v):
 
 
 def _masses(v):
-    if isinstance(v, list) and v and all(isinstance(x, int | float) and not isinstance(x, bool)
-                                          and x > 0 for x in v):
+    if isinstance(v, list | tuple) and v and all(isinstance(x, int | float)
+                                                 and not isinstance(x, bool)
+                                                 and math.isfinite(x) and x > 0 for x in v):
         return tuple(float(x) for x in v)
-    raise ValueError("a list of positive masses, repeated along the chain (e.g. [1.0, 2.0])")
+    raise ValueError("a list of finite positive masses, repeated along the chain (e.g. "
+                     "[1.0, 2.0])")
 
 
 #: table -> key -> (check, default).  The one description of a scene file.
@@ -234,10 +236,13 @@ class Scene:
             text = resources.files("compare.scenes").joinpath(f"{path}.toml").read_text()
             return cls.from_toml(text, source=f"builtin:{path}")
         try:
-            text = p.read_text()
+            text = p.read_text(encoding="utf-8")
         except OSError as exc:
             raise SceneError(f"{path}: cannot read the scene file ({exc.strerror}); "
                              f"built-in scenes: {', '.join(builtin_scenes())}") from None
+        except UnicodeDecodeError as exc:
+            raise SceneError(f"{path}: not valid TOML: not UTF-8 text (byte "
+                             f"{exc.object[exc.start]:#04x} at offset {exc.start})") from None
         return cls.from_toml(text, source=str(path))
 
     @classmethod
@@ -256,10 +261,14 @@ class Scene:
             raise SceneError(f"{source}: a scene is a table of tables")
         tables = set(SCENE_SCHEMA) - {""} | {"solvers"}
         top = {k: v for k, v in data.items() if not isinstance(v, dict)}
-        for key in set(data) - set(top):
+        for key in sorted(set(data) - set(top)):
             if key not in tables:
-                raise SceneError(f"{source}: unknown table [{key}]; allowed: "
+                raise SceneError(f"{source}: unknown table [{_key(key)}]; allowed: "
                                  f"{', '.join(sorted(tables))}")
+        if not_tables := sorted(tables & set(top)):
+            key = not_tables[0]
+            raise SceneError(f"{source}: `{key}` = {top[key]!r} is not allowed; allowed: "
+                             f"a table [{key}]")
         out = {"source": source, **_table(source, "", top, SCENE_SCHEMA[""])}
         for table in ("material", "initial", "chain", "effects", "outputs", "sweep"):
             out[table] = _table(source, table, data.get(table, {}), SCENE_SCHEMA[table])
@@ -268,10 +277,11 @@ class Scene:
         resolved = {}
         for name, opts in solvers.items():
             if name not in allowed:
-                raise SceneError(f"{source}: unknown table [solvers.{name}]; allowed: "
+                raise SceneError(f"{source}: unknown table [solvers.{_key(name)}]; allowed: "
                                  f"{', '.join(allowed)}")
             if not isinstance(opts, dict):
-                raise SceneError(f"{source}: [solvers.{name}] must be a table")
+                raise SceneError(f"{source}: [solvers] {name} = {opts!r} is not allowed; "
+                                 f"allowed: a table [solvers.{name}]")
             if name == "lattice":
                 resolved[name] = _table(source, "solvers.lattice", opts, LATTICE_SOLVER)
                 _check_integrator(source, resolved[name]["integrator"])
@@ -286,6 +296,15 @@ class Scene:
         p, fx = self.material["p"], self.effects
         if (self.sweep["key"] is None) != (self.sweep["values"] is None):
             raise SceneError(f"{self.source}: [sweep] needs both `key` and `values`")
+        if self.sweep["key"] is not None:  # each value is checked as its key would be
+            table, key = self.sweep["key"].split(".")
+            for v in self.sweep["values"]:
+                try:
+                    SCENE_SCHEMA[table][key][0](v)
+                except ValueError as exc:
+                    raise SceneError(f"{self.source}: [sweep] values = "
+                                     f"{list(self.sweep['values'])!r} is not allowed; allowed: "
+                                     f"values of {table}.{key}: {exc} (got {v!r})") from None
         if not fx["contact_loss"] and p != round(p):
             raise SceneError(f"{self.source}: [effects] contact_loss = false needs an integer "
                              f"p (the bonded law), got [material] p = {p!r}")
@@ -341,6 +360,8 @@ class Scene:
             out[k] = list(out[k])
         if d["sweep"]["values"] is not None:
             d["sweep"]["values"] = list(d["sweep"]["values"])
+        if d["effects"]["masses"] is not None:
+            d["effects"]["masses"] = list(d["effects"]["masses"])
         return d
 
     def to_toml(self) -> str:
@@ -351,6 +372,8 @@ class Scene:
             items = [f"{k} = {_toml(v)}" for k, v in d[table].items() if v is not None]
             if items or table != "sweep":
                 lines += [f"\n[{table}]", *items]
+        if not d["solvers"]:  # no solver at all, not the default lattice
+            lines.append("\n[solvers]")
         for name, opts in d["solvers"].items():
             lines.append(f"\n[solvers.{name}]")
             lines += [f"{k} = {_toml(v)}" for k, v in opts.items() if v is not None]
@@ -371,8 +394,9 @@ class Scene:
 def _toml(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, str):  # control characters escaped: TOML refuses them raw
+        return '"' + "".join(c if c.isprintable() and c not in '"\\' else "\\" + c
+                             if c in '"\\' else f"\\U{ord(c):08x}" for c in v) + '"'
     if isinstance(v, int | float):
         return repr(v)
     if isinstance(v, list | tuple):
@@ -380,6 +404,11 @@ def _toml(v) -> str:
     if isinstance(v, dict):
         return "{ " + ", ".join(f"{k} = {_toml(x)}" for k, x in v.items()) + " }"
     raise TypeError(f"cannot write {v!r} as TOML")
+
+
+def _key(k: str) -> str:
+    """A key as written in TOML: bare, or quoted with its control characters escaped."""
+    return k if re.fullmatch(r"[A-Za-z0-9_-]+", k) else _toml(k)
 
 
 def _table(source, table, given, schema) -> dict:
@@ -392,7 +421,7 @@ def _table(source, table, given, schema) -> dict:
 
         close = difflib.get_close_matches(unknown[0], list(schema), n=1)
         hint = f"; did you mean `{close[0]}`?" if close else ""
-        raise SceneError(f"{source}: {where}unknown key `{unknown[0]}`; allowed: "
+        raise SceneError(f"{source}: {where}unknown key `{_key(unknown[0])}`; allowed: "
                          f"{', '.join(schema)}{hint}")
     out = {}
     for key, (check, default) in schema.items():
