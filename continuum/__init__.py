@@ -18,6 +18,7 @@ from .errors import (
     ContinuumError,
     IncompleteRunError,
     NonFiniteError,
+    UnboundedSpeedError,
 )
 from .field import ContinuumField, FieldStats
 from .flux import Flux
@@ -54,6 +55,7 @@ __all__ = [
     "Solver",
     "Step",
     "TIME_STEPPERS",
+    "UnboundedSpeedError",
     "characteristic_profile",
     "get_solver",
     "lax_oleinik",

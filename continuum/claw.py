@@ -27,10 +27,11 @@ from typing import ClassVar
 
 import numpy as np
 
+from ._checks import optional_fraction
 from .errors import CFLError, IncompleteRunError, NonFiniteError
-from .flux import Flux
+from .flux import CappedFlux, Flux
 from .riemann import osher_flux
-from .solver import Outcome, Solver, speed_bound
+from .solver import Outcome, Solver, floored_flux, speed_bound
 
 __all__ = ["ClawResult", "Clawpack", "SharpClaw", "load_pyclaw", "run_pyclaw"]
 
@@ -122,7 +123,7 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
                          f"allowed: 0 < cfl <= {cfl_limit}")
     if boundary not in BOUNDARIES:
         raise ValueError(f"`boundary` = {boundary!r} is unknown; allowed: {BOUNDARIES}")
-    if riemann == "burgers" and flux.p != 3:
+    if riemann == "burgers" and (flux.p != 3 or isinstance(flux, CappedFlux)):
         raise ValueError(f"`riemann` = 'burgers' maps p = 3 only; got `p` = {flux.p!r}")
     q0 = np.asarray(q0, dtype=float)
     times = np.asarray(times, dtype=float)
@@ -215,6 +216,11 @@ class Clawpack(Solver):
         (p = 3 only): an independent reference.
     max_steps : int, optional
         Step budget (default ten times the CFL estimate).
+    theta : float or None
+        ``0 < theta < 1``: solve the capped law (flux linear below ``theta * amplitude``,
+        :class:`~continuum.flux.CappedFlux`), as every other method does with the same
+        ``theta``; required for ``p < 1`` with ``delta0 = 0`` (infinite speed at
+        ``Y = 0``). Not with ``riemann="burgers"``.
     """
 
     name: ClassVar[str] = "clawpack"
@@ -228,6 +234,7 @@ class Clawpack(Solver):
     boundary: str = "outflow"
     riemann: str = "python"
     max_steps: int | None = None
+    theta: float | None = None
 
     def __post_init__(self):
         limit = 1.0 if self.kind == "classic" else 0.5
@@ -244,8 +251,13 @@ class Clawpack(Solver):
                              f"{', '.join(BOUNDARIES)}")
         if self.riemann not in ("python", "burgers"):
             raise ValueError(f"`riemann` = {self.riemann!r}; allowed: 'python', 'burgers'")
+        object.__setattr__(self, "theta", optional_fraction("theta", self.theta))
+        if self.theta is not None and self.riemann == "burgers":
+            raise ValueError(f"`theta` = {self.theta!r} caps the flux, which PyClaw's "
+                             "Fortran Burgers solver cannot; use riemann='python' with theta")
 
     def _solve(self, flux, profile, grid, times) -> Outcome:
+        flux = floored_flux(flux, profile, self.theta, self.name)
         result = run_pyclaw(flux, profile.cell_averages(grid.edges), grid.x_min, grid.x_max,
                             times, kind=self.kind, order=self.scheme_order,
                             limiter=self.limiter, cfl=self.cfl, boundary=self.boundary,

@@ -16,6 +16,7 @@ __all__ = [
     "ContinuumError",
     "IncompleteRunError",
     "NonFiniteError",
+    "UnboundedSpeedError",
 ]
 
 
@@ -50,6 +51,18 @@ class NonFiniteError(ContinuumError):
 
 class CFLError(ContinuumError):
     """A time step violates the Courant-Friedrichs-Lewy bound of the scheme."""
+
+
+class UnboundedSpeedError(CFLError, ValueError):
+    """The data reach a state of infinite characteristic speed and no floor was given.
+
+    ``p < 1`` with ``delta0 = 0``: ``phi(Y) = sqrt(p) (delta0 + Y)^((p-1)/2)`` is infinite
+    at ``Y = 0``, which every ``Sech`` approaches in its tails. No time step satisfies the
+    CFL bound (hence a :class:`CFLError`) and the problem is ill-posed without a speed
+    floor, which is a missing parameter (hence also a :class:`ValueError`): every method
+    raises it before any work, and the message names ``theta`` (the
+    :class:`~continuum.flux.CappedFlux` floor) or ``delta0 > 0`` as the remedy.
+    """
 
 
 class IncompleteRunError(ContinuumError):

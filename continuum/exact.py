@@ -25,10 +25,9 @@ import numpy as np
 from ._checks import in_set, optional_fraction
 from .characteristics import characteristic_profile
 from .errors import BreakingError
-from .flux import CappedFlux
 from .lax_oleinik import lax_oleinik
 from .shock_time import shock_time
-from .solver import Outcome, Solver
+from .solver import Outcome, Solver, floored_flux
 
 __all__ = ["SAMPLES", "Characteristics", "LaxOleinik"]
 
@@ -67,10 +66,8 @@ class _Exact(Solver):
         raise NotImplementedError  # pragma: no cover - abstract
 
     def _solve(self, flux, profile, grid, times: np.ndarray) -> Outcome:
+        speed = floored_flux(flux, profile, self.theta, self.name)
         self._check(flux, profile, times)
-        speed = flux
-        if self.theta is not None:
-            speed = CappedFlux(flux=flux, level=self.theta * profile.amplitude)
         out = np.empty((times.size, grid.cells))
         edges = grid.edges
         for k, t in enumerate(times):

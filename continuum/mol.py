@@ -28,8 +28,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from .errors import NonFiniteError
-from .solver import Outcome, Solver, speed_bound
+from ._checks import optional_fraction
+from .errors import IncompleteRunError, NonFiniteError
+from .flux import CappedFlux
+from .solver import Outcome, Solver, floored_flux, speed_bound
 
 __all__ = ["PyPDE"]
 
@@ -41,13 +43,18 @@ def _equation(flux, periodic: bool):
     """The py-pde equation object of ``Y_T + f(Y)_X = 0`` (built lazily: py-pde is heavy)."""
     from pde import PDEBase, ScalarField
 
-    sign, alpha, c, d0 = float(flux.direction), float(flux.alpha), float(flux.c), flux.delta0
+    base = flux.flux if isinstance(flux, CappedFlux) else flux
+    sign, alpha, c, d0 = float(base.direction), float(base.alpha), float(base.c), base.delta0
+    # the CappedFlux continuation f(l) + f'(l) (Y - l) below its level (none: -inf)
+    level = float(flux.level) if isinstance(flux, CappedFlux) else -math.inf
+    f_level = float(base.f(level)) if math.isfinite(level) else 0.0
+    s_level = float(base.df(level)) if math.isfinite(level) else 0.0
     operator = "d_dx_backward" if flux.direction > 0 else "d_dx_forward"
     bc = "periodic" if periodic else "auto_periodic_neumann"
 
     class UpwindConservationLaw(PDEBase):
         def evolution_rate(self, state, t=0.0):
-            data = sign * alpha * np.maximum(d0 + state.data, 0.0) ** c
+            data = flux.f(state.data)
             return -ScalarField(state.grid, data).apply_operator(operator, bc)
 
         def make_evolution_rate(self, state, backend):
@@ -57,8 +64,12 @@ def _equation(flux, periodic: bool):
             def rhs(state_data, t=0.0):
                 f = np.empty_like(state_data)
                 for i in range(state_data.size):
-                    x = d0 + state_data[i]
-                    f[i] = sign * alpha * (x if x > 0.0 else 0.0) ** c
+                    y = state_data[i]
+                    if y < level:
+                        f[i] = f_level + s_level * (y - level)
+                    else:
+                        x = d0 + y
+                        f[i] = sign * alpha * (x if x > 0.0 else 0.0) ** c
                 return -d_dx(f)
 
             return rhs
@@ -82,6 +93,14 @@ class PyPDE(Solver):
     boundary : {"outflow", "periodic"}
     progress : bool
         A progress bar over the requested times.
+    max_steps : int
+        Fixed steps allowed in total, ``1 <= max_steps``; a run needing more is refused
+        with :class:`~continuum.errors.IncompleteRunError` before any step (the count
+        of a fixed-step run is known in advance).
+    theta : float or None
+        ``0 < theta < 1``: solve the capped law (flux linear below ``theta * amplitude``,
+        :class:`~continuum.flux.CappedFlux`), as every other method does with the same
+        ``theta``; required for ``p < 1`` with ``delta0 = 0`` (infinite speed at ``Y = 0``).
     """
 
     name: ClassVar[str] = "pypde"
@@ -92,6 +111,8 @@ class PyPDE(Solver):
     cfl: float = 0.9
     boundary: str = "outflow"
     progress: bool = False
+    max_steps: int = 1_000_000
+    theta: float | None = None
 
     def __post_init__(self):
         if self.scheme not in SCHEMES:
@@ -103,11 +124,16 @@ class PyPDE(Solver):
         if self.boundary not in ("outflow", "periodic"):
             raise ValueError(f"`boundary` = {self.boundary!r} is unknown; allowed: "
                              "'outflow', 'periodic'")
+        m = self.max_steps
+        if isinstance(m, bool) or not isinstance(m, int | np.integer) or m < 1:
+            raise ValueError(f"`max_steps` must be an integer with 1 <= max_steps, got {m!r}")
+        object.__setattr__(self, "theta", optional_fraction("theta", self.theta))
 
     def _solve(self, flux, profile, grid, times) -> Outcome:
         import pde
         import pde.solvers
 
+        flux = floored_flux(flux, profile, self.theta, self.name)
         q0 = profile.cell_averages(grid.edges)
         speed = speed_bound(flux, float(q0.min()), float(q0.max()), self.name)
         periodic = self.boundary == "periodic"
@@ -115,6 +141,15 @@ class PyPDE(Solver):
         field = pde.ScalarField(pgrid, q0.copy())
         eq = _equation(flux, periodic)
         dt_max = self.cfl * grid.dx / max(speed, 1e-300)
+        counts, t_now = [], 0.0
+        for t in times:  # the step count of each interval, known before any step
+            counts.append(max(1, math.ceil((t - t_now) / dt_max * (1 - 1e-12)))
+                          if t > t_now else 0)
+            t_now = float(t)
+        if sum(counts) > self.max_steps:
+            raise IncompleteRunError(
+                f"{self.name}: reaching T = {float(times[-1]):.10g} needs {sum(counts)} fixed "
+                f"steps > max_steps = {self.max_steps}; raise `max_steps` or coarsen the grid")
         steppers: dict[float, object] = {}
         frames, steps, clock, t_now = [], 0, 0.0, 0.0
         bar = None
@@ -122,11 +157,10 @@ class PyPDE(Solver):
             from tqdm.auto import tqdm
 
             bar = tqdm(total=len(times), desc="py-pde", unit="frame", leave=False)
-        for t in times:
+        for t, n in zip(times, counts, strict=True):
             if t > t_now:
-                n = max(1, math.ceil((t - t_now) / dt_max * (1 - 1e-12)))
                 dt = (t - t_now) / n
-                key = round(dt, 15)
+                key = float(f"{dt:.12e}")  # relative: round(dt, 15) merges every dt < 5e-16
                 if key not in steppers:
                     cls = getattr(pde.solvers, SCHEMES[self.scheme][0])
                     solver = cls(eq, backend="numba", adaptive=False)

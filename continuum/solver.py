@@ -22,7 +22,7 @@ from .field import ContinuumField, FieldStats
 from .flux import CappedFlux, Flux
 from .profiles import Profile
 
-__all__ = ["Outcome", "Solver", "as_times", "flux_meta", "speed_bound"]
+__all__ = ["Outcome", "Solver", "as_times", "floored_flux", "flux_meta", "speed_bound"]
 
 
 def as_times(times: object) -> np.ndarray:
@@ -62,6 +62,38 @@ def speed_bound(flux, lo: float, hi: float, who: str) -> float:
             "(infinite at delta0 + Y = 0 for p < 1); cap it with theta (a CappedFlux) or "
             "use delta0 > 0")
     return speed
+
+
+def floored_flux(flux, profile: Profile, theta: float | None, who: str):
+    """The flux a method integrates: ``flux`` capped at ``theta * amplitude``, or itself.
+
+    The one rule every method of :data:`continuum.solve.SOLVERS` applies to the
+    tail-dominated case: with ``theta`` the flux is continued linearly below
+    ``theta * profile.amplitude`` (:class:`~continuum.flux.CappedFlux`, a finite speed
+    floor); without it, data whose range reaches a state of infinite speed
+    (``p < 1`` at ``delta0 + Y = 0``, e.g. every ``Sech`` with ``delta0 = 0``) are
+    refused before any work.
+
+    Raises
+    ------
+    UnboundedSpeedError
+        ``theta`` is None and ``|f'|`` is infinite on the range ``profile.bounds``.
+    """
+    from .errors import UnboundedSpeedError
+
+    if theta is not None:
+        return CappedFlux(flux=flux, level=theta * profile.amplitude)
+    lo, hi = profile.bounds
+    with np.errstate(divide="ignore"):
+        speed = float(np.abs(flux.df(np.array((lo, hi), dtype=float))).max())
+    if not math.isfinite(speed):
+        raise UnboundedSpeedError(
+            f"{who}: `theta` = None, but the characteristic speed sqrt(p) (delta0 + Y)^"
+            f"((p-1)/2) is unbounded, infinite at Y = {lo!r}, which the data reach "
+            f"(`p` = {flux.p!r} < 1 with `delta0` = {flux.delta0!r}); pass 0 < theta < 1 "
+            "(the CappedFlux floor: states below theta * amplitude move at its speed) or "
+            "use delta0 > 0")
+    return flux
 
 
 class Outcome:
@@ -143,6 +175,13 @@ class Solver(ABC):
         wall = _time.perf_counter() - t0
         if out.compute_seconds is not None:
             wall = out.compute_seconds
+        if not np.all(np.isfinite(out.strain)):  # never a silent NaN, whatever the method
+            from .errors import NonFiniteError
+
+            bad = np.argwhere(~np.isfinite(out.strain))[0]
+            raise NonFiniteError(
+                f"{self.name}: non-finite strain at T = {float(times[bad[0]]):.10g}, cell "
+                f"{int(bad[1])}; refine the grid, lower `cfl` or give `theta`")
         stats = FieldStats(steps=out.steps, cells=grid.cells, max_cfl=out.max_cfl,
                            wall_seconds=wall, rhs_evaluations=out.rhs_evaluations)
         meta = {"method": self.name, "options": self.options(), "flux": flux_meta(flux),

@@ -34,8 +34,8 @@ import numpy as np
 
 from .._checks import finite, optional_fraction, positive
 from ..errors import ContactLossError, IncompleteRunError, NonFiniteError
-from ..flux import CappedFlux, Flux
-from ..solver import Outcome, Solver, speed_bound
+from ..flux import Flux
+from ..solver import Outcome, Solver, floored_flux, speed_bound
 from . import _kernels as K
 from .grid import Grid
 from .limiters import LIMITERS
@@ -164,8 +164,7 @@ class FiniteVolume(Solver):
 
     # -- the solver interface --------------------------------------------------------
     def _solve(self, flux, profile, grid: Grid, times: np.ndarray) -> Outcome:
-        if self.theta is not None:
-            flux = CappedFlux(flux=flux, level=self.theta * profile.amplitude)
+        flux = floored_flux(flux, profile, self.theta, self.name)
         u0 = grid.averages(profile)
         floor = -flux.delta0
         if float(u0.min()) < floor - CONTACT_TOL * max(float(np.abs(u0).max()), flux.delta0):

@@ -153,13 +153,18 @@ def _finish(flux, profile, x0, slope, theta, degenerate=False, reason=None) -> S
 
 def _step(flux: Flux, step: Step, theta) -> ShockPrediction:
     sl, sr = float(flux.df(step.left)), float(flux.df(step.right))
+    # a vacuum state (p < 1 at delta0 + Y = 0) moves infinitely fast: flagged, since no
+    # solver takes such data without the `theta` floor
+    vacuum = flux.p < 1.0 and flux.delta0 + min(step.left, step.right) <= 0.0
+    extra = ("; a state at delta0 + Y = 0 with p < 1 has infinite speed: solvers need "
+             "`theta` or delta0 > 0") if vacuum else ""
     if sl > sr:
         return ShockPrediction(
-            time=0.0, x0=step.at, position=step.at, theta=theta,
-            reason="discontinuous compressive data: a shock from T = 0",
+            time=0.0, x0=step.at, position=step.at, theta=theta, degenerate=vacuum,
+            reason="discontinuous compressive data: a shock from T = 0" + extra,
         )
     why = "constant data" if step.left == step.right else "rarefaction step: no breaking"
-    return ShockPrediction(time=math.inf, reason=why, theta=theta)
+    return ShockPrediction(time=math.inf, reason=why + extra, theta=theta, degenerate=vacuum)
 
 
 _TAIL = "tail-dominated (p < 1, delta0 = 0): the slope is unbounded in the tails, T_s -> 0"
