@@ -18,10 +18,16 @@ def finite(name: str, value: float) -> float:
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise TypeError(f"`{name}` must be a real number, got {value!r}") from None
+        raise TypeError(f"`{name}` must be a real number, got {show(value)}") from None
     if not math.isfinite(x):
         raise ValueError(f"`{name}` = {value!r} is not finite; allowed: a finite real number")
     return x
+
+
+def show(value) -> str:
+    """``repr(value)`` on one short line (a long or multi-line repr is cut)."""
+    r = repr(value)
+    return r if "\n" not in r and len(r) <= 80 else r.splitlines()[0][:76] + " ..."
 
 
 def positive(name: str, value: float) -> float:
@@ -42,13 +48,31 @@ def nonnegative(name: str, value: float) -> float:
 
 def array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
     """A finite float array of exactly ``shape`` (a fresh copy)."""
-    a = np.array(value, dtype=float)
+    if value is None or isinstance(value, str | bytes):
+        raise TypeError(f"`{name}` must be an array of numbers of shape {shape}, got "
+                        f"{show(value)}")
+    try:
+        a = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"`{name}` must be an array of numbers of shape {shape}, got "
+                        f"{show(value)}") from None
     if a.shape != shape:
         raise ValueError(f"`{name}` has shape {a.shape}; expected {shape}")
     if not np.all(np.isfinite(a)):
         bad = int(np.flatnonzero(~np.isfinite(a.ravel()))[0])
-        raise ValueError(f"`{name}` has a non-finite entry at index {bad}; allowed: finite values")
+        raise ValueError(f"`{name}` has a non-finite entry at index {bad} "
+                         f"({a.ravel()[bad]!r}); allowed: finite values")
     return a
+
+
+def integer(name: str, value, lo: int, hi: int) -> int:
+    """An integer with ``lo <= value < hi`` (numpy integers too, not bool or float)."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise TypeError(f"`{name}` must be an integer, got {value!r}; allowed: "
+                        f"{lo} <= {name} < {hi}")
+    if not lo <= value < hi:
+        raise ValueError(f"`{name}` = {value} is out of range; allowed: {lo} <= {name} < {hi}")
+    return int(value)
 
 
 def choice(name: str, value: str, allowed) -> str:

@@ -62,7 +62,8 @@ class Chain:
 
     def __post_init__(self):
         if not isinstance(self.law, ForceLaw):
-            raise TypeError(f"`law` must be a lattice force law, got {type(self.law).__name__}")
+            raise TypeError(f"`law` must be a lattice force law, got {type(self.law).__name__} "
+                            f"{check.show(self.law)}; allowed: Hertz, Linear, FPUT, Toda")
         if isinstance(self.sites, bool) or not isinstance(self.sites, (int, np.integer)):
             raise TypeError(f"`sites` must be an integer, got {self.sites!r}")
         if self.sites < 3:

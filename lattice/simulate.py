@@ -30,6 +30,10 @@ CHECK_EVERY = 4096
 #: Compressions below this are left out of the linear stability bound of a p < 1
 #: contact (its stiffness p x^(p-1) is unbounded at x = 0 while its force x^p vanishes).
 STIFFNESS_FLOOR = 1e-6
+#: ... and so are compressions below this fraction of the largest one, so that the floor
+#: scales with the pulse: an absolute floor above the whole pulse (amplitude 1e-8) left
+#: only the peak in the bound, and Verlet's energy error at p = 0.2, d0 = 0 was 29 H(0).
+STIFFNESS_FLOOR_REL = 1e-4
 
 
 @dataclass(frozen=True)
@@ -206,7 +210,8 @@ def omega_max(chain: Chain, state: State) -> float:
     y = state.strain(chain)
     law = chain.law
     if isinstance(law, Hertz) and law.p < 1:
-        y = y[law.delta0 + y >= STIFFNESS_FLOOR]
+        x = law.delta0 + y
+        y = y[x >= min(STIFFNESS_FLOOR, STIFFNESS_FLOOR_REL * float(np.max(x, initial=0.0)))]
     vmax = max(float(np.max(np.abs(state.v))), state.piston_velocity)
     mmax = float(np.max(chain.mass))
     reach = _reach_strain(law, 0.5 * mmax * vmax**2)
@@ -224,16 +229,26 @@ def stability_bound(chain: Chain, state: State, integrator="verlet") -> float:
 
 
 def _check_times(times) -> np.ndarray:
-    t = np.atleast_1d(np.asarray(times, dtype=float))
+    try:
+        if times is None or isinstance(times, str | bytes):
+            raise TypeError
+        t = np.atleast_1d(np.asarray(times, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"`times` must be a sequence of numbers, got {check.show(times)}"
+                        ) from None
     if t.ndim != 1 or t.size == 0:
         raise ValueError(f"`times` has shape {t.shape}; expected a non-empty 1-D sequence")
     if not np.all(np.isfinite(t)):
-        raise ValueError("`times` has a non-finite entry; allowed: finite times >= 0")
+        bad = int(np.flatnonzero(~np.isfinite(t))[0])
+        raise ValueError(f"`times` has a non-finite entry at index {bad} ({float(t[bad])!r}); "
+                         "allowed: finite times >= 0")
     if t[0] < 0:
         raise ValueError(f"`times`[0] = {float(t[0])!r} is before the start; "
                          "allowed: times >= 0")
     if np.any(np.diff(t) <= 0):
-        raise ValueError("`times` must be strictly increasing")
+        i = int(np.flatnonzero(np.diff(t) <= 0)[0])
+        raise ValueError(f"`times` must be strictly increasing; allowed: times[{i + 1}] > "
+                         f"times[{i}], got {float(t[i + 1])!r} after {float(t[i])!r}")
     return t
 
 
@@ -265,9 +280,14 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     LatticeRun
     """
     if not isinstance(chain, Chain):
-        raise TypeError(f"`chain` must be a lattice.Chain, got {type(chain).__name__}")
+        raise TypeError(f"`chain` must be a lattice.Chain, got {type(chain).__name__} "
+                        f"{check.show(chain)}")
     if not isinstance(state, State):
-        raise TypeError(f"`state` must be a lattice.State, got {type(state).__name__}")
+        raise TypeError(f"`state` must be a lattice.State, got {type(state).__name__} "
+                        f"{check.show(state)}")
+    if stop is not None and not callable(stop):
+        raise TypeError(f"`stop` must be a callable (t, strain) -> bool, got "
+                        f"{check.show(stop)}")
     state.check_against(chain)
     times = _check_times(times)
     integ = get_integrator(integrator, dt)

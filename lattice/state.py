@@ -93,10 +93,7 @@ class State:
     def striker(cls, chain: Chain, velocity: float, bead: int = 0):
         """The chain at rest in equilibrium, one bead given ``velocity`` (an impact)."""
         velocity = check.finite("velocity", velocity)
-        if not 0 <= bead < chain.sites:
-            raise ValueError(
-                f"`bead` = {bead} is out of range; allowed: 0 <= bead < {chain.sites}"
-            )
+        bead = check.integer("bead", bead, 0, chain.sites)
         v = np.zeros(chain.sites)
         v[bead] = velocity
         return cls(u=np.zeros(chain.sites), v=v, kind="striker")
