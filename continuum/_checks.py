@@ -65,12 +65,20 @@ def time_value(name: str, value: object) -> float:
 
 def as_points(name: str, x: object) -> np.ndarray:
     """Return ``x`` as a finite float array (any shape, at least one element)."""
-    arr = np.asarray(x, dtype=float)
+    try:
+        if x is None or isinstance(x, str | bytes):
+            raise TypeError
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        shown = repr(x) if len(repr(x)) <= 80 else repr(x)[:76] + " ..."
+        raise TypeError(f"`{name}` must be an array of numbers, got {shown}") from None
     if arr.size == 0:
         raise ValueError(f"`{name}` must contain at least one point, got an empty array")
     if not np.all(np.isfinite(arr)):
         bad = np.count_nonzero(~np.isfinite(arr))
-        raise ValueError(f"`{name}` must be finite everywhere; got {bad} non-finite values")
+        first = arr.ravel()[np.flatnonzero(~np.isfinite(arr.ravel()))[0]]
+        raise ValueError(f"`{name}` must be finite everywhere; got {bad} non-finite values "
+                         f"(first: {first!r}); allowed: -inf < {name} < inf")
     return arr
 
 
