@@ -14,7 +14,8 @@ Guard rails around PyClaw's traps (SCIENCE.md section 5):
 * the step budget ``max_steps`` comes from the CFL estimate, and running out of it
   raises :class:`IncompleteRunError` (PyClaw's bare ``Exception``);
 * every frame's time is checked against the requested time, and its values for
-  finiteness (a NaN wave speed passes PyClaw's CFL check);
+  finiteness (a NaN wave speed passes PyClaw's CFL check) and contact loss
+  (``delta0 + Y < 0`` beyond rounding, as the finite volumes of :mod:`continuum.fv` do);
 * a custom Python Riemann solver needs ``kernel_language = "Python"`` and
   ``num_eqn``/``num_waves`` set by hand.
 """
@@ -28,8 +29,9 @@ from typing import ClassVar
 import numpy as np
 
 from ._checks import optional_fraction
-from .errors import CFLError, IncompleteRunError, NonFiniteError
+from .errors import CFLError, ContactLossError, IncompleteRunError, NonFiniteError
 from .flux import CappedFlux, Flux
+from .fv.schemes import CONTACT_TOL
 from .riemann import osher_flux
 from .solver import Outcome, Solver, floored_flux, speed_bound
 
@@ -169,6 +171,7 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
     solver.dt_initial = cfl * dx / max(speed, 1e-12)
     solver.dt_max = max(times[-1], 1.0)
 
+    contact_tol = CONTACT_TOL * max(float(np.abs(q0).max()), flux.delta0)
     frames, clock = [], 0.0
     for t in times:
         t0 = _time.perf_counter()
@@ -193,7 +196,14 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
             bad = int(np.flatnonzero(~np.isfinite(q))[0])
             raise NonFiniteError(f"PyClaw produced a non-finite value in cell {bad} "
                                  f"by T = {t:.6g}; reduce `cfl` or refine the grid")
-        frames.append(q / scale * flux.direction - flux.delta0 if riemann == "burgers" else q)
+        y = q / scale * flux.direction - flux.delta0 if riemann == "burgers" else q
+        if float(y.min()) < -flux.delta0 - contact_tol:
+            raise ContactLossError(
+                f"PyClaw ({kind}): a state fell to {float(y.min())!r} < -delta0 = "
+                f"{-flux.delta0!r} by T = {t:.6g} (an undershoot: the beads would separate); "
+                "use a TVD method (godunov, muscl, scheme_order=1), lower `cfl` or raise "
+                "`delta0`")
+        frames.append(y)
     return ClawResult(t=times.copy(), strain=np.array(frames),
                       steps=int(solver.status["numsteps"]),
                       cfl_max=float(solver.status["cflmax"]), wall_seconds=clock)

@@ -278,7 +278,9 @@ def march(scheme: FiniteVolume, flux, u0: np.ndarray, dx: float,
                 if lo < floor - tol:
                     raise ContactLossError(
                         f"{scheme.name}: a state fell to {lo!r} < -delta0 = {floor!r} at "
-                        f"T = {t:.10g} after {steps} steps"
+                        f"T = {t:.10g} after {steps} steps (an undershoot: the beads would "
+                        "separate); use a TVD scheme (godunov, muscl), lower `cfl` or "
+                        "raise `delta0`"
                     )
                 if steps >= scheme.max_steps:
                     raise IncompleteRunError(
