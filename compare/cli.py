@@ -1,7 +1,7 @@
 """The ``hertzshock`` command line: thin, it parses, calls the public API, writes files.
 
-``reproduce``, ``run``, ``shock-time``, ``converge``, ``work-precision``, ``methods``,
-``bench lattice|continuum|fv`` and ``demo``.  Bad input gives one clear line on stderr
+``reproduce``, ``run``, ``sweep``, ``shock-time``, ``converge``, ``work-precision``,
+``methods``, ``bench lattice|continuum|fv`` and ``demo``.  Bad input gives one clear line on stderr
 and exit code 2, a failed run one line and exit code 1, never a traceback.
 """
 
@@ -75,7 +75,7 @@ def _run(args) -> int:
         print(json.dumps(lines, indent=2) if args.json else "\n".join(lines))
         return 0
     if scene.is_sweep:
-        raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock reproduce` (or "
+        raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock sweep` (or "
                          "--dry-run to see its points)")
     out = _out(args.out)
     result = run(scene)
@@ -120,6 +120,47 @@ def _study(args) -> int:
     return 0
 
 
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: an integer >= 1")
+    return value
+
+
+def _sweep(args) -> int:
+    from .sweeps import Sweep, SweepInterrupted, run_sweep
+
+    sweep = Sweep.load(args.sweep)
+    if args.dry_run:
+        points = [{"point": pt.index, "key": pt.key[:16], **pt.values} for pt in sweep.points()]
+        print(json.dumps(points, indent=2) if args.json else
+              "\n".join(f"{pt['point']}: " + ", ".join(f"{k} = {v}" for k, v in pt.items()
+                                                      if k not in ("point", "key"))
+                        for pt in points))
+        return 0
+    try:
+        result = run_sweep(sweep, _out(args.out), workers=args.workers,
+                           scheduler=args.scheduler, retry_failed=args.retry_failed,
+                           progress=not args.json)
+    except SweepInterrupted as exc:
+        print(f"hertzshock: {exc}", file=sys.stderr)
+        return 130
+    summary = {k: v for k, v in result.manifest().items() if k != "versions"}
+    print(json.dumps(summary, indent=2) if args.json else
+          f"{sweep.name}: {result.stored} of {result.unique} points stored in {args.out} "
+          f"({result.computed} computed, {result.reused} reused, {result.failed} failed; "
+          f"{result.seconds:.1f} s on {result.executor})")
+    if result.failed:
+        print(f"hertzshock: {result.failed} point(s) failed; their errors are in "
+              f"{Path(args.out) / 'summary.csv'} (`--retry-failed` computes them again)",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     ap = _Parser(prog="hertzshock", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -149,6 +190,19 @@ def parser() -> argparse.ArgumentParser:
             c.add_argument("--no-shock-time", action="store_true",
                            help="skip the cost-of-knowing-T_s chart")
         c.set_defaults(func=_study)
+    w = sub.add_parser("sweep", help="a parameter sweep: one record per point, resumable")
+    w.add_argument("sweep", help="a sweep file, or a scene with [sweep] (e.g. fig3a)")
+    w.add_argument("--out", required=True, help="output folder (records and summaries)")
+    w.add_argument("--workers", type=_positive_int, default=None,
+                   help="processes (default: the cores; 1 runs in this process)")
+    w.add_argument("--scheduler", default=None, metavar="ADDRESS|local",
+                   help="run on Dask distributed: a scheduler address, or 'local' to "
+                        "start a LocalCluster")
+    w.add_argument("--retry-failed", action="store_true",
+                   help="compute again the points stored as failed")
+    w.add_argument("--dry-run", action="store_true", help="list the points, run nothing")
+    w.add_argument("--json", action="store_true")
+    w.set_defaults(func=_sweep)
     m = sub.add_parser("methods", help="list the registered methods")
     m.add_argument("--json", action="store_true")
     m.set_defaults(func=_methods)

@@ -1,0 +1,262 @@
+"""Run a sweep into a folder: reuse the stored points, compute the missing ones, summarise.
+
+``DIR/records/<key>.json`` holds one record per point (written atomically as each point
+finishes); ``DIR/summary.csv``, ``summary.nc``, ``scores.csv``, ``figures/*.png``,
+``report.md``, ``report.html``, ``sweep.toml`` and ``sweep.json`` (what was run, where,
+how long, the counts and the versions) are rewritten at the end of every run, also an
+interrupted one.  Running the same sweep again computes only what is missing.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .executors import Task, make_executor
+from .records import RecordStore
+from .spec import Sweep
+from .summary import figures, point_rows, score_rows, to_csv, to_dataset
+
+__all__ = ["SweepInterrupted", "SweepResult", "run_sweep"]
+
+
+class SweepInterrupted(Exception):
+    """Ctrl-C during a sweep: the finished points are stored, the summaries written.
+
+    Attributes
+    ----------
+    result : SweepResult
+        What was stored when the sweep stopped.
+    """
+
+    def __init__(self, result: SweepResult):
+        self.result = result
+        super().__init__(f"interrupted: {result.stored} of {result.unique} points stored in "
+                         f"{result.out}; run the same command again to resume")
+
+
+@dataclass(frozen=True, eq=False)
+class SweepResult:
+    """What a sweep run found and did.
+
+    Attributes
+    ----------
+    sweep : Sweep
+    out : pathlib.Path or None
+        The output folder (None: nothing written).
+    records : dict
+        Point key -> stored record (only the points that have one).
+    computed, reused, failed, reruns : int
+        Points computed in this run, found stored, recorded as failed (this run or
+        before), and started again after their worker died.
+    corrupt : list of (key, why)
+        Stored records found unusable and computed again.
+    interrupted : bool
+    executor : str
+    seconds : float
+        Wall time of this run.
+    paths : list of pathlib.Path
+        The summary files written.
+    """
+
+    sweep: Sweep
+    out: Path | None
+    records: dict
+    computed: int = 0
+    reused: int = 0
+    failed: int = 0
+    reruns: int = 0
+    corrupt: list = field(default_factory=list)
+    interrupted: bool = False
+    executor: str = ""
+    seconds: float = 0.0
+    paths: list = field(default_factory=list)
+
+    @property
+    def points(self):
+        return self.sweep.points()
+
+    @property
+    def unique(self) -> int:
+        return len({pt.key for pt in self.points})
+
+    @property
+    def stored(self) -> int:
+        return len(self.records)
+
+    @property
+    def rows(self) -> list[dict]:
+        """The tidy point table (what ``summary.csv`` holds)."""
+        return point_rows(self.points, self.records, self.sweep.columns)
+
+    @property
+    def score_rows(self) -> list[dict]:
+        """The tidy score table (what ``scores.csv`` holds)."""
+        return score_rows(self.points, self.records, self.sweep.columns)
+
+    def to_xarray(self):
+        """The point table as an ``xarray.Dataset`` (what ``summary.nc`` holds)."""
+        return to_dataset(self.rows, list(self.sweep.columns.values()),
+                          grid=self.sweep.mode == "grid", attrs=self._attrs())
+
+    def manifest(self) -> dict:
+        from .._io import versions
+
+        return {"name": self.sweep.name, "description": self.sweep.description,
+                "source": self.sweep.source, "mode": self.sweep.mode,
+                "axes": {a: list(v) for a, v in self.sweep.axes.items()},
+                "points": len(self.points), "unique": self.unique, "stored": self.stored,
+                "computed": self.computed, "reused": self.reused, "failed": self.failed,
+                "reruns": self.reruns, "interrupted": self.interrupted,
+                "corrupt": [{"key": k, "why": w} for k, w in self.corrupt],
+                "executor": self.executor, "seconds": self.seconds,
+                "written": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+                "versions": versions()}
+
+    def _attrs(self) -> dict:
+        import json
+
+        m = self.manifest()
+        return {"title": f"hertzshock sweep {self.sweep.name}",
+                "source": "hertzshock sweep", "sweep": self.sweep.to_toml(),
+                "manifest": json.dumps({k: v for k, v in m.items() if k != "versions"}),
+                "versions": json.dumps(m["versions"])}
+
+    def write(self, out=None) -> list[Path]:
+        """Write the summaries, figures and report into ``out`` (default: ``self.out``)."""
+        import json
+
+        from ..document import Heading, Image, Items, Table, Text
+        from ..report import _dict_table, _fmt, _png, _write_all
+
+        out = Path(out if out is not None else self.out)
+        rows, srows = self.rows, self.score_rows
+        manifest = self.manifest()
+        files = {"summary.csv": to_csv(rows),
+                 "summary.nc": lambda path: self.to_xarray().to_netcdf(path),
+                 "sweep.toml": self.sweep.to_toml(),
+                 "sweep.json": json.dumps(manifest, indent=2, default=str) + "\n"}
+        if srows:
+            files["scores.csv"] = to_csv(srows)
+        images, blocks = {}, [Heading(f"hertzshock sweep: {self.sweep.name}", 1)]
+        if self.sweep.description:
+            blocks.append(Text(self.sweep.description))
+        status = (f"{self.stored} of {self.unique} points stored ({self.computed} computed in "
+                  f"this run, {self.reused} reused, {self.failed} failed"
+                  + (", interrupted" if self.interrupted else "") + f"); executor: "
+                  f"{self.executor}; {self.seconds:.1f} s.")
+        blocks += [Text(status), Text("Tables: [summary.csv](summary.csv), "
+                                      "[summary.nc](summary.nc)"
+                                      + (", [scores.csv](scores.csv)" if srows else "")
+                                      + "; the sweep: [sweep.toml](sweep.toml).")]
+        for name, (fig, caption) in figures(rows, srows, list(self.sweep.columns.values())
+                                            ).items():
+            images[name] = _png(fig)
+            blocks.append(Image(name, caption))
+        errors = [f"point {r['point']}: {r['error']}" for r in rows if r["error"]]
+        if errors:
+            blocks += [Heading("Failed points"), Items(tuple(errors))]
+        keys = [k for k in rows[0] if k not in ("key",)] if rows else []
+        blocks += [Heading("Points"),
+                   Table(tuple(keys), tuple(tuple(_fmt(r.get(k)) for k in keys)
+                                            for r in rows))]
+        blocks += _dict_table("Versions", manifest["versions"], ("package", "version"))
+        return _write_all(out, blocks, images, files, f"hertzshock sweep: {self.sweep.name}")
+
+
+def _record(point, payload) -> dict:
+    return {"key": point.key, "values": point.values, "scene": point.scene.to_toml(),
+            **payload}
+
+
+def _usable(rec, retry_failed) -> bool:
+    if rec["status"] == "ok":
+        return True
+    return not (retry_failed or (rec.get("error") or {}).get("retry"))
+
+
+def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
+              scheduler: str | None = None, retry_failed: bool = False,
+              progress: bool = False, on_record=None) -> SweepResult:
+    """Run ``sweep`` into the folder ``out``; the :class:`SweepResult`.
+
+    Parameters
+    ----------
+    sweep : Sweep or str
+        A sweep, or a sweep file / scene with ``[sweep]`` / built-in name.
+    out : str or os.PathLike
+        The folder: records in ``out/records``, summaries beside them.
+    workers : int, optional
+        Processes; 1 runs here, in this process.  Default: the cores.
+    scheduler : str, optional
+        ``"local"`` (a Dask LocalCluster) or a Dask scheduler address; default: a local
+        process pool.
+    retry_failed : bool
+        Compute again the points stored as failed (a point whose worker died is always
+        tried again).
+    progress : bool
+        A progress bar over points, with the time left, on stderr.
+    on_record : callable, optional
+        Called with each new record after it is stored.
+
+    Raises
+    ------
+    SweepInterrupted
+        On Ctrl-C, after the summaries of the stored points are written.
+    """
+    if not isinstance(sweep, Sweep):
+        sweep = Sweep.load(sweep)
+    start = time.perf_counter()
+    out = Path(out)
+    store = RecordStore(out)
+    executor = make_executor(workers, scheduler)
+    unique = {}
+    for pt in sweep.points():
+        unique.setdefault(pt.key, pt)
+    records, todo, corrupt = {}, [], []
+    for key, pt in unique.items():
+        rec, why = store.read(key)
+        if rec is not None and _usable(rec, retry_failed):
+            records[key] = rec
+            continue
+        if why is not None:
+            corrupt.append((key, why))
+            store.discard(key)
+        todo.append(pt)
+    reused = len(records)
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=len(unique), initial=reused, unit="point", desc=sweep.name,
+               disable=not progress, file=sys.stderr, dynamic_ncols=True)
+    computed = 0
+    interrupted = False
+    jobs = executor.run([Task(pt.key, pt.scene.to_toml(), pt.scene.name) for pt in todo])
+    try:
+        for key, payload in jobs:
+            rec = _record(unique[key], payload)
+            store.write(rec)
+            records[key] = rec
+            computed += 1
+            bar.update()
+            if on_record is not None:
+                on_record(rec)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        jobs.close()
+        bar.close()
+    failed = sum(rec["status"] != "ok" for rec in records.values())
+    result = SweepResult(sweep=sweep, out=out, records=records, computed=computed,
+                         reused=reused, failed=failed, reruns=executor.reruns,
+                         corrupt=corrupt, interrupted=interrupted,
+                         executor=executor.description,
+                         seconds=time.perf_counter() - start)
+    paths = result.write(out)
+    result.paths.extend(paths)
+    if interrupted:
+        raise SweepInterrupted(result)
+    return result

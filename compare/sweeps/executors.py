@@ -1,0 +1,245 @@
+"""Where sweep points run: in this process, in a local process pool, or on Dask distributed.
+
+Every executor has ``run(tasks)``, a generator of ``(key, payload)`` in completion order,
+``payload`` being what :func:`~.compute.compute` returned, or an error payload when the
+infrastructure failed the point (its ``error["retry"]`` is true: a later run tries again).
+Closing the generator early, or an interrupt while it waits, stops the workers: no
+point keeps running after the sweep returns.
+
+* :class:`Serial`: one point after the other, here (``workers = 1``).
+* :class:`Pool`: ``concurrent.futures.ProcessPoolExecutor`` on the ``forkserver``
+  context, at most ``workers`` points in flight.  A worker that dies (killed, out of
+  memory) breaks the pool; the points it had in flight are run again in a new pool, up to
+  :data:`MAX_ATTEMPTS` times each.
+* :class:`Dask`: a ``distributed.Client`` on a scheduler address, or on a
+  ``LocalCluster`` it starts (``"local"``).  Dask's scheduler reruns the tasks of a dead
+  worker itself (``distributed.scheduler.allowed-failures``); a task that kills too many
+  workers comes back as ``KilledWorker`` and is recorded as failed.
+
+Workers ignore SIGINT: Ctrl-C reaches the client, which stops them and keeps what is stored.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+from collections import deque
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+
+from .compute import compute
+
+__all__ = ["MAX_ATTEMPTS", "Dask", "Pool", "Serial", "Task", "make_executor"]
+
+#: How many times a point whose worker died is started before it is recorded as failed.
+MAX_ATTEMPTS = 3
+#: One thread per worker: the numerical libraries must not oversubscribe the cores.
+_SINGLE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                  "MKL_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1"}
+
+
+#: Imported once in the fork server, so every worker starts with them loaded.
+_PRELOAD = ["compare.sweeps.compute", "compare.run", "compare.scene", "lattice", "continuum"]
+
+
+@dataclass(frozen=True)
+class Task:
+    """A point to compute: its content key, its resolved scene TOML and a label."""
+
+    key: str
+    toml: str
+    label: str = "sweep point"
+
+
+def _infrastructure_error(kind: str, message: str) -> dict:
+    return {"status": "error", "result": None, "seconds": None, "worker": None,
+            "versions": None, "error": {"type": kind, "message": message, "retry": True}}
+
+
+class Serial:
+    """Run the points one after the other in this process."""
+
+    workers = 1
+    description = "serial (this process)"
+
+    def __init__(self):
+        self.reruns = 0
+
+    def run(self, tasks):
+        for task in tasks:
+            yield task.key, compute(task.toml, task.label)
+
+
+def _ignore_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class _Env:
+    """Set environment variables for the processes started inside the block."""
+
+    def __init__(self, values):
+        self.values, self.saved = values, {}
+
+    def __enter__(self):
+        self.saved = {k: os.environ.get(k) for k in self.values}
+        os.environ.update({k: v for k, v in self.values.items() if k not in os.environ})
+
+    def __exit__(self, *exc):
+        for k, v in self.saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+
+
+class Pool:
+    """A local pool of ``workers`` processes (default: the cores this process may use)."""
+
+    def __init__(self, workers: int | None = None):
+        self.workers = workers or len(os.sched_getaffinity(0))
+        self.description = f"process pool ({self.workers} workers)"
+        self.reruns = 0
+
+    @staticmethod
+    def _context():
+        import multiprocessing as mp
+        from multiprocessing import forkserver
+
+        ctx = mp.get_context("forkserver")
+        ctx.set_forkserver_preload(_PRELOAD)
+        with _Env(_SINGLE_THREAD):  # the workers fork from the server: its environment
+            forkserver.ensure_running()
+        return ctx
+
+    @staticmethod
+    def _stop(executor):
+        """Stop the workers now: cancel what waits, end what runs (the records of finished
+        points are already on disk)."""
+        executor.shutdown(wait=False, cancel_futures=True)
+        terminate = getattr(executor, "terminate_workers", None)  # Python >= 3.14
+        if terminate is not None:
+            terminate()
+            return
+        for proc in list((getattr(executor, "_processes", None) or {}).values()):
+            if proc.is_alive():
+                proc.terminate()
+        for proc in list((getattr(executor, "_processes", None) or {}).values()):
+            proc.join(timeout=5)
+
+    def run(self, tasks):
+        pending = deque(tasks)
+        attempts: dict[str, int] = {}
+        while pending:
+            executor = ProcessPoolExecutor(self.workers, mp_context=self._context(),
+                                           initializer=_ignore_sigint)
+            running: dict = {}
+            broken = False
+            try:
+                while pending or running:
+                    while pending and len(running) < self.workers and not broken:
+                        task = pending.popleft()
+                        attempts[task.key] = attempts.get(task.key, 0) + 1
+                        running[executor.submit(compute, task.toml, task.label)] = task
+                    done, _ = wait(running, return_when=FIRST_COMPLETED)
+                    for fut in done:
+                        task = running.pop(fut)
+                        try:
+                            payload = fut.result()
+                        except BrokenProcessPool:
+                            broken = True
+                            running[fut] = task
+                            continue
+                        yield task.key, payload
+                    if broken:
+                        break
+            finally:
+                self._stop(executor)
+            if broken:  # a worker died: the points in flight run again in a new pool
+                for task in running.values():
+                    if attempts[task.key] >= MAX_ATTEMPTS:
+                        yield task.key, _infrastructure_error(
+                            "WorkerDied", f"the worker process died {MAX_ATTEMPTS} times "
+                            "while computing this point (killed, or out of memory); run the "
+                            "sweep again to retry it, with fewer workers if memory is short")
+                    else:
+                        self.reruns += 1
+                        pending.appendleft(task)
+
+
+class Dask:
+    """Dask distributed: ``scheduler`` is ``"local"`` (start a LocalCluster of ``workers``
+    processes, one thread each) or the address of a running scheduler; its workers must
+    have hertzshock installed.  The client writes the records: workers need no shared disk.
+    """
+
+    def __init__(self, scheduler: str = "local", workers: int | None = None):
+        if not isinstance(scheduler, str) or not scheduler:
+            raise ValueError(f"`scheduler` must be 'local' or an address like "
+                             f"'tcp://host:8786', got {scheduler!r}")
+        self.scheduler = scheduler
+        self.workers = workers or len(os.sched_getaffinity(0))
+        where = (f"LocalCluster, {self.workers} workers" if scheduler == "local"
+                 else scheduler)
+        self.description = f"dask distributed ({where})"
+        self.reruns = 0
+
+    def _client(self):
+        from distributed import Client, LocalCluster
+
+        if self.scheduler == "local":
+            with _Env(_SINGLE_THREAD):
+                cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
+                                       processes=True, dashboard_address=None,
+                                       silence_logs=logging.ERROR)
+            return Client(cluster), cluster
+        try:
+            return Client(self.scheduler, timeout="10s"), None
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"`--scheduler` {self.scheduler!r}: cannot reach the Dask "
+                             f"scheduler ({exc}); start one (`dask scheduler`) or use "
+                             "'local'") from None
+
+    def run(self, tasks):
+        from distributed import as_completed
+        from distributed.scheduler import KilledWorker
+
+        tasks = list(tasks)
+        if not tasks:
+            return
+        client, cluster = self._client()
+        futures = {}
+        try:
+            for task in tasks:
+                fut = client.submit(compute, task.toml, task.label, pure=False,
+                                    key=f"hertzshock-point-{task.key[:20]}-{os.urandom(4).hex()}")
+                futures[fut] = task
+            for fut in as_completed(futures):
+                task = futures[fut]
+                try:
+                    payload = fut.result()
+                except KilledWorker as exc:
+                    payload = _infrastructure_error(
+                        "KilledWorker", f"Dask workers died while computing this point "
+                        f"({exc}); run the sweep again to retry it")
+                yield task.key, payload
+        finally:
+            client.cancel(list(futures), force=True)
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+
+def make_executor(workers: int | None = None, scheduler: str | None = None):
+    """The executor for ``--workers N`` and ``--scheduler ADDRESS|local``.
+
+    ``scheduler`` given: :class:`Dask`.  Otherwise ``workers == 1``: :class:`Serial`; any
+    other ``workers`` (default: the cores): :class:`Pool`.
+    """
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise ValueError(f"`workers` must be an integer >= 1, got {workers!r}")
+    if scheduler is not None:
+        return Dask(scheduler, workers)
+    if workers == 1:
+        return Serial()
+    return Pool(workers)

@@ -1,0 +1,309 @@
+"""Sweeps: the file format, keyed records, resume, faults, and the executors agreeing.
+
+The points are the paper's shock-time runs (the base ``fig3a``: predicted and numerical
+``t_s``, the lattice stopping once the detectors trip), 0.1-0.5 s each.
+"""
+
+import json
+import multiprocessing
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from compare.cli import main
+from compare.scene import SceneError
+from compare.sweeps import (
+    RecordStore,
+    Sweep,
+    SweepInterrupted,
+    axis_values,
+    make_executor,
+    point_key,
+    run_sweep,
+)
+
+SIX = """
+name = "six"
+base = "fig3a"
+[axes]
+"material.p" = [1.5, 2.0, 3.0]
+"material.delta0" = { log = [1e-3, 1e-2], num = 2 }
+"""
+
+
+def _sweep(text=SIX, **replace) -> Sweep:
+    for old, new in replace.items():
+        text = text.replace(old, new)
+    return Sweep.from_toml(text, source="test.toml")
+
+
+def _results(res) -> str:
+    """The deterministic part of every record (no timings, pids, hosts): canonical JSON."""
+    return json.dumps({k: r["result"] for k, r in res.records.items()}, sort_keys=True)
+
+
+# --- the file format ----------------------------------------------------------------------
+
+def test_axis_forms_give_the_stated_values():
+    assert axis_values("x", [3, 1]) == (3, 1)
+    assert axis_values("x", {"log": [1e-4, 1e-1], "num": 4}) == (1e-4, 1e-3, 1e-2, 1e-1)
+    assert axis_values("x", {"linspace": [0.5, 1.0], "num": 3}) == (0.5, 0.75, 1.0)
+    assert axis_values("x", {"range": [0.01, 0.05], "step": 0.01}) == (
+        0.01, 0.02, 0.03, 0.04, 0.05)
+    assert axis_values("x", {"range": [1.0, 0.0], "step": -0.5}) == (1.0, 0.5, 0.0)
+
+
+@pytest.mark.parametrize("spec, words", [
+    ([], "non-empty list"),
+    ({"log": [0, 1], "num": 3}, "two positive numbers"),
+    ({"log": [1e-3, 1], "num": 0}, "num = 0"),
+    ({"range": [0, 1], "step": -1}, "step = -1"),
+    ({"linspace": [0, "a"], "num": 3}, "two finite numbers"),
+    ({"geomspace": [1, 2]}, "{ log = [lo, hi], num = n }"),
+    ("1.5", "allowed: a list"),
+])
+def test_bad_axis_names_the_axis_value_and_allowed(spec, words):
+    with pytest.raises(SceneError) as err:
+        axis_values("material.p", spec, source="s.toml")
+    msg = str(err.value)
+    assert msg.startswith("s.toml: [axes] \"material.p\"") and words in msg
+    assert "\n" not in msg
+
+
+@pytest.mark.parametrize("text, words", [
+    (SIX.replace('"material.p"', '"material.q"'), 'unknown key `q`'),
+    (SIX.replace('"material.p"', '"sweep.key"'), "cannot be a sweep"),
+    (SIX.replace('"material.p"', '"nothing.p"'), "is not a scene key"),
+    (SIX.replace("[1.5, 2.0, 3.0]", "[1.5, -2.0]"), "point 2 (p=-2, delta0=0.001)"),
+    (SIX.replace('base = "fig3a"', 'base = "nope"'), "nope"),
+    (SIX + 'mode = "zip"\n', "mode"),
+    ('base = "fig3a"\nmode = "zip"\n[axes]\n"material.p" = [1.5, 2]\n'
+     '"material.delta0" = [0.1]\n', "axes of one length"),
+    ('base = "fig3a"\n', "[axes] is missing"),
+    (SIX + "\n[extra]\n", "unknown key `extra`"),
+    (SIX + '\n[outputs]\nshock_time = "sometimes"\n', "shock_time = 'sometimes'"),
+])
+def test_bad_sweep_file_is_one_line_naming_the_key(text, words):
+    with pytest.raises(SceneError) as err:
+        Sweep.from_toml(text, source="s.toml")
+    msg = str(err.value)
+    assert msg.startswith("s.toml") and words in msg, msg
+    assert "\n" not in msg
+
+
+def test_grid_points_in_order_and_keys_follow_content():
+    sweep = _sweep()
+    pts = sweep.points()
+    assert [(p.values["material.p"], p.values["material.delta0"]) for p in pts] == [
+        (1.5, 1e-3), (1.5, 1e-2), (2.0, 1e-3), (2.0, 1e-2), (3.0, 1e-3), (3.0, 1e-2)]
+    assert sweep.columns == {"material.p": "p", "material.delta0": "delta0"}
+    assert len({p.key for p in pts}) == 6
+    for p in pts:  # what a worker receives rebuilds the same point
+        from compare.scene import Scene
+
+        assert point_key(Scene.from_toml(p.scene.to_toml())) == p.key
+    renamed = _sweep(**{'name = "six"': 'name = "other"'})
+    assert [p.key for p in renamed.points()] == [p.key for p in pts]
+    changed = _sweep(**{"[axes]": "[outputs]\nresolution = 1.0\n[axes]"})
+    assert not {p.key for p in changed.points()} & {p.key for p in pts}
+
+
+def test_scene_sweep_is_a_sweep():
+    sweep = Sweep.load("fig3a")
+    assert list(sweep.axes) == ["material.p"] and len(sweep.points()) == 12
+    assert not sweep.base.is_sweep
+
+
+# --- records, resume, faults (serial: the logic, not the executor) -------------------------
+
+@pytest.fixture(scope="module")
+def stored(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweep") / "out"
+    return out, run_sweep(_sweep(), out, workers=1)
+
+
+def test_sweep_writes_records_and_summaries(stored):
+    out, res = stored
+    assert (res.computed, res.reused, res.failed) == (6, 0, 0)
+    assert len(list((out / "records").glob("[!.]*.json"))) == 6
+    for name in ("summary.csv", "summary.nc", "sweep.toml", "sweep.json", "report.html",
+                 "report.md", "figures/shock_time_vs_p.png",
+                 "figures/shock_time_vs_delta0.png"):
+        assert (out / name).stat().st_size > 0, name
+    assert not [p for p in out.rglob(".*")], "temporary files left behind"
+    rows = res.rows
+    assert [r["status"] for r in rows] == ["ok"] * 6
+    # the paper's prediction for p = 2 (Eq. 5 in lattice time) is independent of eps = 1
+    assert all(r["predicted"] > 0 and r["numerical"] > 0 for r in rows)
+    ds = xr.open_dataset(out / "summary.nc")
+    assert ds.sizes == {"p": 3, "delta0": 2}
+    assert float(ds.predicted.sel(p=2.0, delta0=1e-3)) == rows[2]["predicted"]
+    ds.close()
+    manifest = json.loads((out / "sweep.json").read_text())
+    assert manifest["computed"] == 6 and manifest["versions"]["hertzshock"]
+
+
+def test_resume_computes_nothing_already_stored(stored):
+    out, first = stored
+    seen = []
+    again = run_sweep(_sweep(), out, workers=1, on_record=seen.append)
+    assert (again.computed, again.reused, seen) == (0, 6, [])
+    assert _results(again) == _results(first)
+
+
+def test_changed_sweep_computes_only_the_points_it_changed(stored, tmp_path):
+    out, _ = stored
+    seen = []
+    wider = _sweep(**{"[1.5, 2.0, 3.0]": "[1.5, 2.0, 2.5, 3.0]"})
+    res = run_sweep(wider, out, workers=1, on_record=seen.append)
+    assert res.computed == 2 and res.reused == 6
+    assert sorted(r["values"]["material.p"] for r in seen) == [2.5, 2.5]
+
+
+def test_truncated_record_is_detected_and_recomputed(stored):
+    out, first = stored
+    key = first.points[3].key
+    path = RecordStore(out).path(key)
+    path.write_text(path.read_text()[:200])
+    res = run_sweep(_sweep(), out, workers=1)
+    assert res.computed == 1 and [k for k, _ in res.corrupt] == [key]
+    assert "truncated" in res.corrupt[0][1]
+    assert _results(res) == _results(first)
+    text = path.read_text()  # a record edited by hand fails its checksum
+    path.write_text(text.replace('"status": "ok"', '"status": "ok" ', 1))
+    assert RecordStore(out).read(key)[1] is None
+    path.write_text(text.replace("predicted\": ", "predicted\": 1", 1))
+    assert "checksum" in RecordStore(out).read(key)[1]
+
+
+def test_failing_point_is_recorded_and_the_others_finish(tmp_path):
+    text = ('base = "fig1a"\n[axes]\n"material.p" = [1.0, 1.5]\n[outputs]\n'
+            'profile_times = ["0.5 Ts"]\nscores = []\nspacetime = false\n')
+    res = run_sweep(Sweep.from_toml(text), tmp_path, workers=1)
+    rows = res.rows
+    assert [r["status"] for r in rows] == ["error", "ok"] and res.failed == 1
+    assert rows[0]["error"].startswith("SceneError: time 0.5 Ts") and "inf" in rows[0]["error"]
+    assert np.isfinite(rows[1]["predicted"])
+    seen = []
+    run_sweep(Sweep.from_toml(text), tmp_path, workers=1, on_record=seen.append)
+    assert seen == []  # a deterministic failure is kept ...
+    run_sweep(Sweep.from_toml(text), tmp_path, workers=1, retry_failed=True,
+              on_record=seen.append)
+    assert [r["status"] for r in seen] == ["error"]  # ... unless asked to retry
+
+
+def test_interrupt_keeps_finished_points_and_resumes(tmp_path):
+    def stop_after_two(rec, seen=[]):  # noqa: B006 - a counter across calls
+        seen.append(rec)
+        if len(seen) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(SweepInterrupted) as err:
+        run_sweep(_sweep(), tmp_path, workers=1, on_record=stop_after_two)
+    assert err.value.result.stored == 2 and "run the same command again" in str(err.value)
+    assert len(list((tmp_path / "records").glob("[!.]*.json"))) == 2
+    assert [r["status"] for r in err.value.result.rows].count("missing") == 4
+    assert (tmp_path / "summary.csv").exists()
+    res = run_sweep(_sweep(), tmp_path, workers=1)
+    assert (res.computed, res.reused) == (4, 2)
+
+
+def test_bad_workers_name_the_parameter():
+    with pytest.raises(ValueError, match=r"`workers` must be an integer >= 1, got 0"):
+        make_executor(0)
+
+
+# --- the executors: same results, and faults survived ------------------------------------
+
+class KillAWorker:
+    """``on_record``: once the first point is stored (the others in flight), SIGKILL one
+    worker process of this process (pool workers, or the LocalCluster's worker processes)."""
+
+    def __init__(self):
+        self.killed = []
+
+    def __call__(self, rec):
+        if self.killed:
+            return
+        for proc in multiprocessing.active_children():
+            if proc.pid and proc.is_alive():
+                os.kill(proc.pid, signal.SIGKILL)
+                self.killed.append(proc.pid)
+                return
+
+
+@pytest.fixture(scope="module")
+def serial_reference(stored):
+    return _results(stored[1])
+
+
+def test_pool_and_dask_local_cluster_agree_bitwise_with_serial(serial_reference, tmp_path):
+    pool = run_sweep(_sweep(), tmp_path / "pool", workers=2)
+    dask = run_sweep(_sweep(), tmp_path / "dask", workers=2, scheduler="local")
+    assert "2 workers" in pool.executor and "LocalCluster, 2 workers" in dask.executor
+    assert pool.computed == dask.computed == 6
+    assert len({r["worker"] for r in dask.records.values()}) == 2  # both workers ran points
+    assert _results(pool) == serial_reference
+    assert _results(dask) == serial_reference
+
+
+def test_pool_reruns_the_points_of_a_killed_worker(serial_reference, tmp_path):
+    kill = KillAWorker()
+    res = run_sweep(_sweep(), tmp_path, workers=2, on_record=kill)
+    assert kill.killed and res.reruns >= 1
+    assert res.failed == 0 and res.computed == 6
+    assert _results(res) == serial_reference
+
+
+def test_dask_retries_the_task_of_a_killed_worker(serial_reference, tmp_path):
+    kill = KillAWorker()
+    res = run_sweep(_sweep(), tmp_path, workers=2, scheduler="local", on_record=kill)
+    assert kill.killed
+    assert res.failed == 0 and res.computed == 6
+    assert _results(res) == serial_reference
+
+
+# --- the command line ---------------------------------------------------------------------
+
+def test_cli_sweep_exit_codes(tmp_path, capsys):
+    path = tmp_path / "six.toml"
+    path.write_text(SIX)
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--workers", "1",
+                 "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["computed"] == 6 and summary["failed"] == 0
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--dry-run"]) == 0
+    assert capsys.readouterr().out.count("material.p = ") == 6
+    path.write_text(SIX.replace("[1.5, 2.0, 3.0]", "[1.5, 0.0]"))
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("hertzshock: error: ") and "\n" not in err and "p = 0.0" in err
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
+    assert "--workers" in capsys.readouterr().err
+
+
+def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
+    path = tmp_path / "many.toml"
+    path.write_text(SIX.replace("[1.5, 2.0, 3.0]", "[1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0]"))
+    out = tmp_path / "o"
+    exe = Path(sys.executable).with_name("hertzshock")
+    proc = subprocess.Popen([str(exe), "sweep", str(path), "--out", str(out), "--workers",
+                             "2"], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list(out.glob("records/[!.]*.json"))) < 2:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "run the same command again to resume" in err and "Traceback" not in err
+    stored = list(out.glob("records/[!.]*.json"))
+    assert 2 <= len(stored) < 14
+    assert all(RecordStore(out).read(p.stem)[0] is not None for p in stored)
+    assert not [p for p in out.rglob(".*")], "temporary files left behind"
