@@ -396,13 +396,21 @@ def load_baseline(path: Path, mode: str) -> tuple[dict[str, float | None], dict]
     return dict(entry.get("ratios", {})), {k: v for k, v in entry.items() if k != "ratios"}
 
 
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` beside ``path`` and rename it into place (never a half-written file)."""
+    from compare._io import atomic_path
+
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+
+
 def update_baseline(path: Path, mode: str, entry: dict) -> None:
     """Replace ``mode``'s entry in the baseline file, keeping the other mode's."""
     data = json.loads(path.read_text()) if path.exists() else {}
     data["about"] = ("Ratios of a real run of benchmarks/run.py on the machine below; "
                      "rewrite with `python benchmarks/run.py --update-baseline [--quick]`.")
     data.setdefault("modes", {})[mode] = entry
-    path.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
+    write_atomic(path, json.dumps(data, indent=1, sort_keys=False) + "\n")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -448,11 +456,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         "note": args.note,
     }
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps({**entry, "baseline": base_meta, "rows": rows,
-                                    "summary": summary(rows)}, indent=1) + "\n")
+    write_atomic(args.out, json.dumps({**entry, "baseline": base_meta, "rows": rows,
+                                       "summary": summary(rows)}, indent=1) + "\n")
     for key, recs in records.items():
         path = args.out.parent / f"bench-{key}.jsonl"
-        path.write_text("".join(json.dumps(rec) + "\n" for rec in recs))
+        write_atomic(path, "".join(json.dumps(rec) + "\n" for rec in recs))
     if args.update_baseline:
         update_baseline(args.baseline, mode, {**entry, "ratios": {
             row["name"]: row["value"] for row in rows}})

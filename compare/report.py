@@ -6,12 +6,12 @@ text, tables, figures), rendered twice: ``report.md`` links ``figures/*.png``,
 ``report.html`` embeds the same PNGs as base64 and loads nothing from outside. Sections
 without data are left out.
 
-Atomicity: every file is written (with :func:`compare._io.atomic_path`) into a hidden
+Atomicity (:func:`compare._io.write_folder`): every file is written into a hidden
 staging folder beside ``out``; only when all files are complete are they moved into
 ``out`` one ``os.replace`` each (same file system), ``report.html`` and ``report.md``
-last. A failure before that leaves ``out`` as it was (no new or half-written file) and
-removes the staging folder. Files of an earlier report that the new one does not write
-are left in place.
+last. A failure or interrupt at any point leaves ``out`` as it was (files already moved
+are put back) and removes the staging folder. Files of an earlier report that the new
+one does not write are left in place.
 """
 
 from __future__ import annotations
@@ -20,17 +20,14 @@ import dataclasses
 import io
 import json
 import math
-import os
 import re
-import shutil
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from . import figures
-from ._io import atomic_path, versions
+from ._io import versions, write_folder
 from .document import Code, Heading, Image, Items, Table, Text, render_html, render_markdown
 
 __all__ = ["fields_dataset", "write_report", "write_reproduce_report"]
@@ -164,31 +161,12 @@ def _png(fig) -> bytes:
 
 def _write_all(out, blocks: list, images: dict, files: dict, title: str) -> list[Path]:
     """Write ``files`` (relative path -> str, bytes or a writer ``f(path)``), the figures
-    and the two pages into a hidden sibling of ``out``, then move them into ``out``, the
-    pages last (:data:`LAST`); the staging folder is removed whatever happens."""
-    out = Path(out).resolve()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
+    and the two pages into ``out``, all or nothing, the pages last (:data:`LAST`; see
+    :func:`compare._io.write_folder`)."""
     files = {**{f"figures/{name}": data for name, data in images.items()}, **files,
              "report.html": render_html(blocks, images, title),
              "report.md": render_markdown(blocks)}
-    try:
-        for rel, data in files.items():
-            with atomic_path(stage / rel) as tmp:
-                if isinstance(data, str):
-                    tmp.write_text(data, encoding="utf-8")
-                elif isinstance(data, bytes):
-                    tmp.write_bytes(data)
-                else:
-                    data(tmp)
-        paths = []
-        for rel in sorted(files, key=lambda r: LAST.index(r) if r in LAST else -1):
-            (out / rel).parent.mkdir(parents=True, exist_ok=True)
-            os.replace(stage / rel, out / rel)
-            paths.append(out / rel)
-        return paths
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
+    return write_folder(out, files, last=LAST)
 
 
 # --- the reports ------------------------------------------------------------------------

@@ -1,7 +1,8 @@
 """Files of a study: Markdown tables, a CSV of the records and log-log figures.
 
 Figures are built without ``pyplot`` (no global state); every file is written
-atomically (:func:`compare._io.atomic_path`). Failed runs are NaN in the records and
+atomically (:func:`compare._io.atomic_path`), and a whole study folder all or nothing
+(:func:`compare._io.write_folder`). Failed runs are NaN in the records and
 gaps in the curves. :func:`write_convergence` and :func:`write_work_precision` write a
 whole study to a folder.
 """
@@ -18,7 +19,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import NullFormatter
 
-from ._io import atomic_path, versions
+from ._io import atomic_path, versions, write_folder
 from .studies.series import TARGETS, StudyResult, cost_of_accuracy
 
 __all__ = ["convergence_figure", "convergence_markdown", "cost_markdown", "read_csv",
@@ -214,12 +215,6 @@ def _save(fig: Figure, path: Path) -> Path:
     return path
 
 
-def _text(path: Path, text: str) -> Path:
-    with atomic_path(path) as tmp:
-        tmp.write_text(text)
-    return path
-
-
 def _meta(result: StudyResult, extra: dict | None = None) -> str:
     return json.dumps({"kind": result.kind, "metric": result.metric,
                        "repeats": result.repeats, "versions": versions(),
@@ -229,13 +224,13 @@ def _meta(result: StudyResult, extra: dict | None = None) -> str:
 def write_convergence(result: StudyResult, out, meta: dict | None = None) -> list[Path]:
     """``convergence.md``, ``convergence.csv``, ``convergence.png``, ``study.json`` in
     ``out``."""
-    out = Path(out)
     rows = cost_of_accuracy(result.records, metric=result.metric)
-    return [_text(out / "convergence.md", convergence_markdown(result) + "\n"
-                  + cost_markdown(rows)),
-            records_csv(result, out / "convergence.csv"),
-            _save(convergence_figure(result), out / "convergence.png"),
-            _text(out / "study.json", _meta(result, meta))]
+    fig = convergence_figure(result)
+    return write_folder(out, {
+        "convergence.md": convergence_markdown(result) + "\n" + cost_markdown(rows),
+        "convergence.csv": lambda path: records_csv(result, path),
+        "convergence.png": lambda path: _save(fig, path),
+        "study.json": _meta(result, meta)})
 
 
 def write_work_precision(result: StudyResult, out, shock=None,
@@ -244,20 +239,20 @@ def write_work_precision(result: StudyResult, out, shock=None,
     ``wp_lattice.png``, ``wp_continuum.png`` (and ``wp_shock_time.png``,
     ``shock_time.csv`` with ``shock`` records from
     :func:`compare.studies.shock_time_costs`) in ``out``."""
-    out = Path(out)
     rows = cost_of_accuracy(result.records, metric=result.metric)
     text = convergence_markdown(result) + "\n" + cost_markdown(rows)
-    paths = [records_csv(result, out / "work_precision.csv")]
+    files = {"work_precision.csv": lambda path: records_csv(result, path)}
     for family in ("lattice", "continuum"):
         if any(r["family"] == family for r in result.records):
-            paths.append(_save(work_precision_figure(result, family),
-                               out / f"wp_{family}.png"))
+            fig = work_precision_figure(result, family)
+            files[f"wp_{family}.png"] = lambda path, fig=fig: _save(fig, path)
     if shock is not None:
         from .studies.shock import shock_markdown, shock_time_figure
 
         text += "\n" + shock_markdown(shock)
-        paths.append(_save(shock_time_figure(shock), out / "wp_shock_time.png"))
-        paths.append(shock_csv(shock, out / "shock_time.csv"))
-    paths.append(_text(out / "work_precision.md", text))
-    paths.append(_text(out / "study.json", _meta(result, meta)))
-    return paths
+        fig = shock_time_figure(shock)
+        files["wp_shock_time.png"] = lambda path, fig=fig: _save(fig, path)
+        files["shock_time.csv"] = lambda path: shock_csv(shock, path)
+    files["work_precision.md"] = text
+    files["study.json"] = _meta(result, meta)
+    return write_folder(out, files)
