@@ -470,6 +470,10 @@ CLI_BAD = [
     (["shock-time", "--p", "nan", "--delta0", "0"], r"`p`"),
     (["shock-time", "--p", "abc", "--delta0", "0"], r"abc"),
     (["shock-time", "--p", "1.5", "--delta0", "-1"], r"`delta0`"),
+    (["run", "fig1b", "--out", "{bad}"], r"`--out` = '.*bad.toml': .* is not a folder"),
+    (["reproduce", "--out", "{bad}/sub"], r"`--out` = .* is not a folder; allowed: a writable"),
+    (["converge", "fig1a", "--out", "{bad}"], r"`--out` .* is not a folder"),
+    (["work-precision", "fig1a", "--levels", "1", "--out", "{tmp}/w"], r"`levels` .*got 1"),
     (["bench", "nosuch"], r"invalid choice: 'nosuch'"),
     (["bench"], r"the following arguments are required: target"),
     (["no-such-command"], r"invalid choice: 'no-such-command'"),
@@ -482,6 +486,23 @@ def test_cli_bad_argument_exits_2_one_line(argv, match, tmp_path, bad_scene, cap
     line = _one_error_line(capsys, main(argv))
     assert re.search(match, line), line
     assert not any(p.name in ("out", "c", "w") for p in tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("argv", [["bench", "lattice", "--nope"], ["bench", "fv", "--nope"],
+                                  ["demo", "--nope"]])
+def test_cli_delegated_parsers_exit_2_without_traceback(argv, capsys):
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2 and "Traceback" not in err
+    assert err.strip().splitlines()[-1].endswith("error: unrecognized arguments: --nope")
+
+
+@pytest.mark.xfail(strict=True, reason="lattice.bench, continuum.fv.bench and compare.demo "
+                   "print argparse's usage block before the error line (their parsers are "
+                   "plain argparse; shock-time's is one line)")
+def test_cli_delegated_parsers_error_is_one_line(capsys):
+    assert main(["bench", "lattice", "--nope"]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
 
 
 def test_cli_run_unwritable_out_exits_2_one_line(tmp_path, capsys):
