@@ -213,9 +213,17 @@ class DOP853(Integrator):
     rtol: float = 1e-10
     atol: float = 1e-13
 
+    #: scipy raises ``rtol`` below this to this value with only a warning (a silent
+    #: change of the requested accuracy): refuse it at the boundary instead.
+    min_rtol = 100 * np.finfo(float).eps
+
     def __post_init__(self):
         for key in ("rtol", "atol"):
             object.__setattr__(self, key, check.positive(key, getattr(self, key)))
+        if self.rtol < self.min_rtol:
+            raise ValueError(
+                f"`rtol` = {self.rtol!r} is below what DOP853 can honour in double "
+                f"precision; allowed: rtol >= {self.min_rtol:.3g} (100 machine epsilons)")
 
     def advance(self, sys, t0: float, t1: float, dt=None) -> tuple[int, int]:
         from scipy.integrate import solve_ivp
@@ -230,7 +238,10 @@ class DOP853(Integrator):
             rtol=self.rtol, atol=self.atol,
         )
         if sol.status != 0 or sol.t[-1] != t1:
-            raise IncompleteRunError(f"dop853 stopped at t = {sol.t[-1]:.6g}: {sol.message}")
+            raise IncompleteRunError(
+                f"dop853 stopped at t = {sol.t[-1]:.6g} of {t1:.6g}: {sol.message}; loosen "
+                f"`rtol` (= {self.rtol:g}) and `atol` (= {self.atol:g}), or use a fixed-step "
+                "integrator ('verlet' where contacts open)")
         sys.u[:] = sol.y[:n, -1]
         sys.v[:] = sol.y[n:, -1]
         sys.refresh_forces(t1)

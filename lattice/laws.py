@@ -28,6 +28,9 @@ __all__ = ["FPUT", "ForceLaw", "Hertz", "Linear", "Toda", "LAWS"]
 
 # Kernel codes: the compiled force kernels switch on these (see lattice/_kernels.py).
 HERTZ_CLIPPED, HERTZ_BONDED, LINEAR, FPUT_CODE, TODA = 0, 1, 2, 3, 4
+#: Hertz potential: below |y/d0| = _SERIES_Z the binomial series replaces the cancelling
+#: closed form (see ``Hertz.potential``); 0.25^28 < 2e-17.
+_SERIES_Z, _SERIES_TERMS = 0.25, 30
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -102,7 +105,26 @@ class Hertz(ForceLaw):
     def potential(self, y):
         y = np.asarray(y, dtype=float)
         d0, p = self.delta0, self.p
-        return (np.power(self._base(y), p + 1) - d0 ** (p + 1)) / (p + 1) - d0**p * y
+        w = (np.power(self._base(y), p + 1) - d0 ** (p + 1)) / (p + 1) - d0**p * y
+        if d0 == 0:
+            return w
+        # |y| << d0: the three terms above are ~d0^(p+1) while W ~ d0^(p-1) y^2, so they
+        # cancel to round-off (every digit lost at y/d0 = 1e-8).  There the binomial
+        # series d0^q/q sum_{k>=2} C(q, k) z^k, q = p + 1, z = y/d0, is exact to
+        # round-off: |z| < 1/4 and 30 terms leave a relative remainder below 2e-17.
+        z = y / d0
+        small = np.abs(z) < _SERIES_Z
+        if np.any(small):
+            zs = z[small]
+            q, coef, term, total = p + 1.0, 1.0, np.ones_like(zs), np.zeros_like(zs)
+            for k in range(1, _SERIES_TERMS + 2):
+                coef *= (q - k + 1) / k
+                term = term * zs
+                if k >= 2:
+                    total += coef * term
+            w = np.array(w, dtype=float)
+            w[small] = d0**q / q * total
+        return w
 
     def stiffness(self, y):
         x = self._base(y)
