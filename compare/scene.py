@@ -453,8 +453,31 @@ def _continuum_options(source, name, opts) -> dict:
     try:
         get_solver(name, **method_opts)
     except (TypeError, ValueError) as exc:
-        raise SceneError(f"{source}: [solvers.{name}] {exc}") from None
+        raise SceneError(f"{source}: [solvers.{name}] {_option_error(name, method_opts, exc)}"
+                         ) from None
     return {**own, **method_opts}
+
+
+def _option_error(name, opts, exc) -> str:
+    """The solver's message, or, when it names no option (a value of the wrong type
+    reaching a lookup), the option at fault with its value and type."""
+    msg = " ".join(str(exc).split())
+    if "`" in msg or len(opts) == 0:
+        return msg
+    import dataclasses
+
+    from continuum.solve import SOLVERS, get_solver
+
+    types = {f.name: f.type for f in dataclasses.fields(SOLVERS[name])}
+    if set(opts) - set(types):  # an unknown option: the solver's message lists them
+        return msg
+    for key, value in opts.items():
+        try:
+            get_solver(name, **{key: value})
+        except (TypeError, ValueError):
+            return (f"{key} = {value!r} is not allowed; allowed: a value of type "
+                    f"{types[key]} ({msg})")
+    return msg
 
 
 def builtin_scenes() -> list[str]:

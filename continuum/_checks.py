@@ -8,6 +8,7 @@ project style asks. Nothing here is numerics.
 from __future__ import annotations
 
 import math
+from collections.abc import Hashable
 from numbers import Real
 
 import numpy as np
@@ -53,7 +54,7 @@ def nonnegative(name: str, value: object) -> float:
 
 def in_set(name: str, value: object, allowed: tuple) -> object:
     """Return ``value`` if it is one of ``allowed``."""
-    if isinstance(value, bool) or value not in allowed:
+    if isinstance(value, bool) or not isinstance(value, Hashable) or value not in allowed:
         raise ValueError(f"`{name}` must be one of {allowed}, got {value!r}")
     return value
 

@@ -78,10 +78,11 @@ def integer(name: str, value, lo: int, hi: int) -> int:
 def choice(name: str, value: str, allowed) -> str:
     """One of ``allowed``; the error suggests the closest name."""
     allowed = list(allowed)
-    if value in allowed:
+    if isinstance(value, str) and value in allowed:  # names only (no array comparisons)
         return value
     import difflib
 
     close = difflib.get_close_matches(str(value), allowed, n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
-    raise ValueError(f"`{name}` = {value!r} is unknown; allowed: {', '.join(allowed)}{hint}")
+    raise ValueError(f"`{name}` = {show(value)} is unknown; allowed: {', '.join(allowed)}"
+                     f"{hint}")

@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 from compare.cli import main
 from compare.registries import names
 from compare.scene import SCENE_SCHEMA, Scene, SceneError, _toml
+from continuum.solve import SOLVERS
 
 # Bounded and reproducible: the same examples on every machine and in CI.
 FUZZ = settings(max_examples=150, deadline=None, derandomize=True, database=None,
@@ -275,9 +276,19 @@ garbage = st.recursive(
 @st.composite
 def any_scenes(draw):
     """Anything from a valid scene to nested garbage, as a dict for :func:`dumps`."""
-    kind = draw(st.sampled_from(["valid", "value", "key", "garbage", "tables"]))
+    kind = draw(st.sampled_from(["valid", "value", "key", "garbage", "tables", "options"]))
     if kind == "valid":
         return draw(valid_scenes())
+    if kind == "options":  # every solver, its own option names, any values
+        data = draw(valid_scenes())
+        method = draw(st.sampled_from(SOLVER_NAMES))
+        fields = [f.name for f in dataclasses.fields(SOLVERS[method])]
+        data.setdefault("solvers", {})[method] = draw(st.dictionaries(
+            st.sampled_from([*fields, "cells_per_site"]), st.one_of(
+                garbage, st.sampled_from(["mc", "van_leer", "outflow", "periodic", "euler",
+                                          "averages", 0.5, 2, 0, -1, math.nan])),
+            max_size=3))
+        return data
     if kind == "value":
         return draw(scenes_with_one_bad_value())[0]
     if kind == "key":
@@ -399,6 +410,9 @@ def test_scene_bad_time_spec_is_refused(value):
     ("[initial]\ndirection = 1.0\n", r"direction = 1.0 is not allowed; allowed: one of 1, -1"),
     ("[solvers.muscl]\nlimiter = 3\n", r"\[solvers.muscl\] .*limiter.*3"),
     ("[solvers.muscl]\ncfl = nan\n", r"\[solvers.muscl\] .*cfl.*nan"),
+    ("[solvers.muscl]\nlimiter = [1.0]\n", r"\[solvers.muscl\] limiter = \[1.0\] is not "
+                                          r"allowed; allowed: a value of type str"),
+    ("[solvers.godunov]\nboundary = {a = 1}\n", r"\[solvers.godunov\] .*boundary.*'a'"),
     ("[solvers.characteristics]\ncells_per_site = 0\n",
      r"\[solvers.characteristics\] cells_per_site = 0 is not allowed; allowed: an integer"),
     ("[sweep]\nkey = \"material.p\"\nvalues = [1.0, -1.0]\n", r"\[sweep\] values = \[1.0, "

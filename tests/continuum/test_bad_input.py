@@ -56,6 +56,12 @@ BAD = [
          "'right'", r"\(1, -1\)"),
     _row(lambda: Flux(p=1.5, delta0=0.0, direction=1.5), ValueError, "direction", "1.5",
          r"\(1, -1\)"),
+    _row(lambda: Flux(p=1.5, delta0=0.0, direction=np.array([1, -1])), ValueError,
+         "direction", "array([ 1, -1])", r"\(1, -1\)"),
+    _row(lambda: Flux(p=1.5, delta0=0.0, direction=[1]), ValueError, "direction", "[1]",
+         r"\(1, -1\)"),
+    _row(lambda: get_solver("characteristics", sample=["averages"]), ValueError, "sample",
+         "['averages']", r"'averages', 'centers'"),
     # profiles
     _row(lambda: Sech(a=0.0), ValueError, "a", "0.0", r"0 < a < inf"),
     _row(lambda: Sech(a=-0.01), ValueError, "a", "-0.01", r"0 < a < inf"),
