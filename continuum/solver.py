@@ -27,7 +27,13 @@ __all__ = ["Outcome", "Solver", "as_times", "floored_flux", "flux_meta", "speed_
 
 def as_times(times: object) -> np.ndarray:
     """Validate snapshot times: 1-D, finite, ``>= 0``, strictly increasing, non-empty."""
-    t = np.atleast_1d(np.asarray(times, dtype=float))
+    try:
+        if times is None or isinstance(times, str | bytes):
+            raise TypeError
+        t = np.atleast_1d(np.asarray(times, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"`times` must be a sequence of numbers T >= 0, got {times!r}"
+                        ) from None
     if t.ndim != 1 or t.size == 0:
         raise ValueError(f"`times` must be a non-empty 1-D sequence, got shape {t.shape}")
     if not np.all(np.isfinite(t)) or np.any(t < 0.0):

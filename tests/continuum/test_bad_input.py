@@ -180,13 +180,9 @@ def test_bad_input_message_names_parameter_value_and_range(call, error, param, v
     assert len(msg.splitlines()) == 1, msg
 
 
-@pytest.mark.parametrize("times", [
-    pytest.param("soon", marks=pytest.mark.xfail(
-        strict=True, raises=AssertionError, reason="continuum.solver.as_times lets numpy's "
-        "unnamed 'could not convert string to float' through (file owned elsewhere)")),
-    None])
+@pytest.mark.parametrize("times", ["soon", None, {"t": 1.0}, [1j]])
 def test_bad_input_times_that_are_not_numbers_name_times(times):
-    with pytest.raises((TypeError, ValueError), match=r"`times`"):
+    with pytest.raises(TypeError, match=r"^`times` must be a sequence of numbers T >= 0, got "):
         solve(FLUX, PULSE, GRID, times)
 
 
