@@ -92,7 +92,8 @@ def _run(args) -> int:
 def _reproduce(args) -> int:
     from .reproduce import reproduce
 
-    paths = reproduce(_out(args.out), quick=args.quick, progress=not args.json)
+    paths = reproduce(_out(args.out), quick=args.quick, progress=not args.json,
+                      workers=args.workers)
     print(json.dumps([str(p) for p in paths]) if args.json else
           f"wrote {len(paths)} files to {args.out}")
     return 0
@@ -167,6 +168,8 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("reproduce", help="the paper's figures 1-4 and a shock-time table")
     r.add_argument("--quick", action="store_true", help="coarser, fewer sweep points")
     r.add_argument("--out", default="out", help="output folder (default: out)")
+    r.add_argument("--workers", type=_positive_int, default=1,
+                   help="processes for the sweeps of Figs 3-4 (default: 1, this process)")
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=_reproduce)
     s = sub.add_parser("run", help="run a scene (a TOML file or a built-in name)")
@@ -218,6 +221,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     from continuum.errors import ContinuumError
     from lattice.errors import LatticeError
 
+    from .sweeps import SweepFailed
+
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = parser()
     if not argv:
@@ -236,7 +241,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, TypeError) as exc:
         print(f"hertzshock: error: {exc}", file=sys.stderr)
         return 2
-    except (LatticeError, ContinuumError) as exc:
+    except (LatticeError, ContinuumError, SweepFailed) as exc:
         print(f"hertzshock: run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
     except OSError as exc:  # an output folder or file that cannot be written

@@ -1,14 +1,14 @@
 """``hertzshock reproduce``: the paper's figures 1-4 and a table of shock times.
 
 Figures 1-2 are the scenes ``fig1a`` ... ``fig2c`` (profiles, space-time); figures 3-4
-are the sweeps ``fig3a`` ... ``fig4b``, each point a scene that asks only for the
-predicted and numerical shock times (its lattice run stops once every detector tripped).
+are the sweeps ``fig3a`` ... ``fig4b``, run through :mod:`compare.sweeps` (resumable,
+one record per point), each point a scene that asks only for the predicted and numerical
+shock times (its lattice run stops once every detector tripped).
 ``quick`` keeps every other sweep value and a coarser shock-time resolution.
 """
 
 from __future__ import annotations
 
-import math
 import time as _time
 from pathlib import Path
 
@@ -28,31 +28,47 @@ def _quick(scene: Scene) -> Scene:
     return scene.replace(**changes)
 
 
-def shock_table(sweeps=SWEEPS, quick=False, progress=False) -> list[dict]:
-    """One row per sweep point: figure, p, delta0, predicted and numerical t_s."""
-    points = []
-    for name in sweeps:
-        scene = Scene.load(name)
-        scene = _quick(scene) if quick else scene
-        points += [(name, pt) for pt in scene.points()]
-    if progress:
-        from tqdm.auto import tqdm
+def shock_table(sweeps=SWEEPS, quick=False, progress=False, out=None,
+                workers: int | None = 1) -> list[dict]:
+    """One row per sweep point: figure, p, delta0, predicted and numerical t_s.
 
-        points = tqdm(points, desc="shock-time sweeps", unit="point")
-    rows = []
-    for name, pt in points:
-        res = run(pt)
-        shock = res.shock
-        rows.append({"figure": name, "p": pt.p, "delta0": pt.delta0,
-                     "predicted": shock.predicted, "degenerate": shock.degenerate,
-                     **{f"numerical_{k}": v for k, v in shock.numerical.items()},
-                     "numerical": shock.numerical.get("hump", math.nan),
-                     "seconds": res.timings["total"]})
+    Each figure runs as a sweep (:func:`compare.sweeps.run_sweep`) with its records in
+    ``out/<figure>`` (a temporary folder when ``out`` is None), so an interrupted
+    ``reproduce`` resumes where it stopped.  ``workers``: 1 runs here; more, a local pool.
+
+    Raises
+    ------
+    compare.sweeps.SweepFailed
+        When a point failed (after every figure ran; the errors are in the records).
+    """
+    import tempfile
+
+    from .sweeps import Sweep, SweepFailed, run_sweep
+
+    rows, failed = [], []
+    with tempfile.TemporaryDirectory(prefix="hertzshock-sweeps-") as tmp:
+        for name in sweeps:
+            scene = Scene.load(name)
+            sweep = Sweep.from_scene(_quick(scene) if quick else scene)
+            folder = Path(out if out is not None else tmp) / name
+            result = run_sweep(sweep, folder, workers=workers, progress=progress)
+            failed += [f"{name}: {r['error']}" for r in result.rows if r["status"] != "ok"]
+            for r in result.rows:
+                row = {"figure": name, "p": r["p"], "delta0": r["delta0"],
+                       "predicted": r["predicted"], "degenerate": r["degenerate"]}
+                row.update({k: v for k, v in r.items() if k.startswith("numerical_")})
+                rows.append({**row, "numerical": r["numerical"], "seconds": r["seconds"]})
+    if failed:
+        raise SweepFailed(f"{len(failed)} sweep point(s) failed; first: {failed[0]}")
     return rows
 
 
-def reproduce(out, quick: bool = False, progress: bool = False) -> list[Path]:
-    """Run every panel and sweep, write the combined report into ``out``; the paths."""
+def reproduce(out, quick: bool = False, progress: bool = False,
+              workers: int | None = 1) -> list[Path]:
+    """Run every panel and sweep, write the combined report into ``out``; the paths.
+
+    The sweeps' point records stay in ``out/sweeps/<figure>`` (run again, only what is
+    missing is computed); ``workers`` > 1 runs their points on a local process pool."""
     from .report import write_reproduce_report
 
     start = _time.perf_counter()
@@ -65,7 +81,8 @@ def reproduce(out, quick: bool = False, progress: bool = False) -> list[Path]:
     for name in panels:
         scene = Scene.load(name)
         sections.append(run(_quick(scene) if quick else scene))
-    table = shock_table(quick=quick, progress=progress)
+    table = shock_table(quick=quick, progress=progress, out=Path(out) / "sweeps",
+                        workers=workers)
     paths = write_reproduce_report(sections, table, Path(out))
     if progress:
         print(f"reproduce: {len(sections)} scenes, {len(table)} sweep points in "

@@ -9,11 +9,11 @@ The command line: ``hertzshock sweep SWEEP.toml --out DIR [--workers N]
 [--scheduler ADDRESS|local]``.  See docs/sweeps.md.
 """
 
-from .engine import SweepInterrupted, SweepResult, run_sweep
+from .engine import SweepFailed, SweepInterrupted, SweepResult, run_sweep
 from .executors import MAX_ATTEMPTS, Dask, Pool, Serial, make_executor
 from .records import RecordStore
 from .spec import Point, Sweep, axis_values, point_key
 
 __all__ = ["MAX_ATTEMPTS", "Dask", "Point", "Pool", "RecordStore", "Serial", "Sweep",
-           "SweepInterrupted", "SweepResult", "axis_values", "make_executor", "point_key",
-           "run_sweep"]
+           "SweepFailed", "SweepInterrupted", "SweepResult", "axis_values", "make_executor",
+           "point_key", "run_sweep"]

@@ -20,7 +20,11 @@ from .records import RecordStore
 from .spec import Sweep
 from .summary import figures, point_rows, score_rows, to_csv, to_dataset
 
-__all__ = ["SweepInterrupted", "SweepResult", "run_sweep"]
+__all__ = ["SweepFailed", "SweepInterrupted", "SweepResult", "run_sweep"]
+
+
+class SweepFailed(Exception):
+    """Points of a sweep that had to succeed failed (their errors are in the records)."""
 
 
 class SweepInterrupted(Exception):
@@ -180,7 +184,7 @@ def _usable(rec, retry_failed) -> bool:
 
 def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
               scheduler: str | None = None, retry_failed: bool = False,
-              progress: bool = False, on_record=None) -> SweepResult:
+              progress: bool = False, on_record=None, executor=None) -> SweepResult:
     """Run ``sweep`` into the folder ``out``; the :class:`SweepResult`.
 
     Parameters
@@ -201,6 +205,8 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
         A progress bar over points, with the time left, on stderr.
     on_record : callable, optional
         Called with each new record after it is stored.
+    executor : Serial, Pool or Dask, optional
+        An executor object instead of ``workers`` and ``scheduler``.
 
     Raises
     ------
@@ -212,7 +218,8 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
     start = time.perf_counter()
     out = Path(out)
     store = RecordStore(out)
-    executor = make_executor(workers, scheduler)
+    if executor is None:
+        executor = make_executor(workers, scheduler)
     unique = {}
     for pt in sweep.points():
         unique.setdefault(pt.key, pt)

@@ -35,9 +35,10 @@ __all__ = ["MAX_ATTEMPTS", "Dask", "Pool", "Serial", "Task", "make_executor"]
 
 #: How many times a point whose worker died is started before it is recorded as failed.
 MAX_ATTEMPTS = 3
-#: One thread per worker: the numerical libraries must not oversubscribe the cores.
-_SINGLE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
-                  "MKL_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1"}
+#: The workers' environment: one thread each (the numerical libraries must not
+#: oversubscribe the cores), and no progress bars of their own (the sweep has one).
+_WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+               "MKL_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1", "TQDM_DISABLE": "1"}
 
 
 #: Imported once in the fork server, so every worker starts with them loaded.
@@ -107,7 +108,7 @@ class Pool:
 
         ctx = mp.get_context("forkserver")
         ctx.set_forkserver_preload(_PRELOAD)
-        with _Env(_SINGLE_THREAD):  # the workers fork from the server: its environment
+        with _Env(_WORKER_ENV):  # the workers fork from the server: its environment
             forkserver.ensure_running()
         return ctx
 
@@ -187,10 +188,13 @@ class Dask:
         from distributed import Client, LocalCluster
 
         if self.scheduler == "local":
-            with _Env(_SINGLE_THREAD):
+            with _Env(_WORKER_ENV):
+                # no dashboard, and its HTTP server on a free port, not on 8787:
+                # concurrent clusters (parallel test runs) must not collide
                 cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                       processes=True, dashboard_address=None,
-                                       silence_logs=logging.ERROR)
+                                       processes=True, silence_logs=logging.ERROR,
+                                       scheduler_kwargs={"dashboard": False,
+                                                         "dashboard_address": ":0"})
             return Client(cluster), cluster
         try:
             return Client(self.scheduler, timeout="10s"), None

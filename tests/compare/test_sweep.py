@@ -307,3 +307,10 @@ def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
     assert 2 <= len(stored) < 14
     assert all(RecordStore(out).read(p.stem)[0] is not None for p in stored)
     assert not [p for p in out.rglob(".*")], "temporary files left behind"
+
+
+def test_shipped_example_sweep_loads():
+    root = Path(__file__).resolve().parents[2]
+    sweep = Sweep.load(root / "docs" / "examples" / "shock_time_p_delta0.toml")
+    assert len(sweep.points()) == 20 and sweep.columns == {"material.p": "p",
+                                                           "material.delta0": "delta0"}
