@@ -75,6 +75,13 @@ def integer(name: str, value, lo: int, hi: int) -> int:
     return int(value)
 
 
+def boolean(name: str, value) -> bool:
+    """True or False (numpy's too); not 0/1, strings or arrays, which would pass silently."""
+    if not isinstance(value, bool | np.bool_):
+        raise TypeError(f"`{name}` must be True or False, got {show(value)}")
+    return bool(value)
+
+
 def choice(name: str, value: str, allowed) -> str:
     """One of ``allowed``; the error suggests the closest name."""
     allowed = list(allowed)

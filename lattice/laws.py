@@ -89,6 +89,8 @@ class Hertz(ForceLaw):
     def __post_init__(self):
         object.__setattr__(self, "p", check.positive("p", self.p))
         object.__setattr__(self, "delta0", check.nonnegative("delta0", self.delta0))
+        object.__setattr__(self, "contact_loss", check.boolean("contact_loss",
+                                                               self.contact_loss))
         if not self.contact_loss and self.p != round(self.p):
             raise ValueError(
                 f"`p` = {self.p!r} with `contact_loss` = False: the bonded law "

@@ -55,6 +55,12 @@ BAD = [
     _row(lambda: Hertz(p=1.5, delta0=-0.01), ValueError, "delta0", "-0.01", r"delta0 >= 0"),
     _row(lambda: Hertz(p=1.5, delta0=INF), ValueError, "delta0", "inf", r"finite"),
     _row(lambda: Hertz(p=1.5, contact_loss=False), ValueError, "p", "1.5", r"integer p"),
+    _row(lambda: Hertz(p=2.0, contact_loss="no"), TypeError, "contact_loss", "'no'",
+         r"True or False"),
+    _row(lambda: Hertz(p=2.0, contact_loss=0), TypeError, "contact_loss", "0",
+         r"True or False"),
+    _row(lambda: Hertz(p=2.0, contact_loss=np.array([True, False])), TypeError,
+         "contact_loss", "array([ True, False])", r"True or False"),
     _row(lambda: Linear(k=0.0), ValueError, "k", "0.0", r"k > 0"),
     _row(lambda: Linear(k=1.0, delta0=-1.0), ValueError, "delta0", "-1.0", r"delta0 >= 0"),
     _row(lambda: FPUT(alpha=NAN), ValueError, "alpha", "nan", r"finite"),
@@ -184,6 +190,7 @@ def test_bad_input_good_values_still_pass():
     # the same constructors with values on the edge of the allowed ranges
     assert Hertz(p=1.5, delta0=0.0).delta0 == 0.0
     assert Hertz(p=np.float64(2.0), contact_loss=False).p == 2.0
+    assert Hertz(p=2.0, contact_loss=np.bool_(False)).contact_loss is False
     assert Chain(law=Linear(k=1.0), sites=np.int64(3)).sites == 3
     assert State.striker(CHAIN, velocity=0.1, bead=np.int64(7)).v[7] == 0.1
     run = simulate(CHAIN, REST, [0.0, 0.5], integrator="verlet", dt=0.05)
