@@ -37,7 +37,7 @@ __all__ = [
     "SCORES", "FrontPosition", "L1", "L2", "Linf", "OscillationEnergy", "Onset",
     "PeakAmplitude", "PeakPosition", "Score", "ScoreRecord", "Shape",
     "best_shift", "evaluate", "front_positions", "get_score", "oscillation_part",
-    "peaks", "records_to_table",
+    "peaks", "records_to_table", "robust_scores",
 ]
 
 
@@ -134,10 +134,16 @@ class Score:
     2. be a frozen keyword-only dataclass whose fields are its parameters, validated in
        ``__post_init__``;
     3. implement ``values(aligned) -> (value, extra)``: ``value`` of shape (n_t,) and
-       ``extra`` a dict of (n_t,) arrays; or override ``__call__`` (one-record scores).
+       ``extra`` a dict of (n_t,) arrays; or override ``__call__`` (one-record scores);
+    4. set ``pointwise``: ``True`` (the default) when the value follows the strain
+       profile sample by sample, so that it stops converging under dt refinement where
+       the chain itself depends sensitively on its data (p < 1 with opening contacts,
+       docs/hard-lattice.md); ``False`` only for a score measured to converge there.
     """
 
     name: ClassVar[str] = ""
+    #: Follows the profile pointwise (no convergence in the sensitive regime); see 4.
+    pointwise: ClassVar[bool] = True
 
     def describe(self) -> dict:
         """The score's parameters."""
@@ -341,6 +347,9 @@ class FrontPosition(Score):
     """
 
     name: ClassVar[str] = "front_position"
+    #: The leading edge runs ahead of the re-closing contacts: at p = 0.5, d0 = 0.001,
+    #: t = 100 its dt differences fall by 4.0 per halving (docs/hard-lattice.md).
+    pointwise: ClassVar[bool] = False
     level: float = 0.5
     direction: int = 1
 
@@ -534,6 +543,9 @@ class Onset(Score):
     """
 
     name: ClassVar[str] = "onset"
+    #: A threshold time, reached before the sensitive regime sets in: identical for dt
+    #: from 0.01 to 3e-4 at p = 0.5, d0 = 0.001 (docs/hard-lattice.md).
+    pointwise: ClassVar[bool] = False
     base: str | Score = "linf"
     tolerance: float = 0.05
 
@@ -576,6 +588,12 @@ SCORES: dict[str, type[Score]] = {
     cls.name: cls for cls in (L1, L2, Linf, PeakAmplitude, PeakPosition, FrontPosition,
                               Shape, Onset, OscillationEnergy)
 }
+
+
+def robust_scores() -> tuple[str, ...]:
+    """Names of the scores that converge where the strain profile does not
+    (``pointwise = False``); the others follow the profile sample by sample."""
+    return tuple(name for name, cls in SCORES.items() if not cls.pointwise)
 
 
 def get_score(score: str | type[Score] | Score, **params) -> Score:
