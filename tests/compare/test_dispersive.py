@@ -1,0 +1,102 @@
+"""Dispersive shocks: the KdV / Whitham predictions against a piston-driven lattice.
+
+A piston at speed V = int_0^D phi into a chain precompressed by d0 = 0.01 with
+D / d0 = 0.1: the chain forms a dispersive shock whose leading soliton must move at the
+KdV leading-edge speed c0 [1 + (p - 1) D / (3 d0)] within 1 % (the issue's bound; the
+expansion's own error is O((D/d0)^2) = 1 % of the correction), and whose amplitude grows
+towards 2 D.  The strain left behind is the Riemann invariant's D.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from compare.dispersive import (
+    dsw_fronts,
+    kdv_prediction,
+    leading_peaks,
+    piston_strain,
+    piston_velocity,
+)
+from lattice import Chain, Hertz, State, simulate
+
+D0 = 0.01
+
+
+@pytest.fixture(scope="module", params=[1.5, 3.0])
+def piston_run(request):
+    """The wave runs 2000 sites (time 2000 / c0: 5.2e3 for p = 1.5, 1.2e5 for p = 3);
+    the front never reaches the far wall (2300 sites)."""
+    p = request.param
+    D = 0.1 * D0
+    chain = Chain(law=Hertz(p=p, delta0=D0), sites=2300, boundary="fixed")
+    end = 2000 / kdv_prediction(p, D0, D).c0
+    run = simulate(chain, State.piston(chain, piston_velocity(p, D0, D)),
+                   times=np.linspace(0.0, end, 21))
+    return p, D, run
+
+
+def test_kdv_numbers():
+    pred = kdv_prediction(1.5, 0.01, 0.001)
+    c0 = math.sqrt(1.5 * 0.01 ** 0.5)
+    assert pred.c0 == pytest.approx(c0, rel=1e-15)
+    assert pred.leading == pytest.approx(c0 * (1 + 0.5 * 0.1 / 3), rel=1e-15)
+    assert pred.trailing == pytest.approx(c0 * (1 - 0.5 * 0.1 / 2), rel=1e-15)
+    assert pred.lead_amplitude == 0.002 and pred.ratio == pytest.approx(0.1)
+
+
+@pytest.mark.parametrize("p", [1.5, 2.0, 3.0, 5.0])
+def test_piston_strain_inverts_piston_velocity(p):
+    for D in (1e-5, 1e-3, 0.05):
+        assert piston_strain(p, D0, piston_velocity(p, D0, D)) == pytest.approx(D, rel=1e-12)
+    # weak: V ~ c0 D (linear acoustics)
+    V = piston_velocity(p, D0, 1e-7)
+    assert V / 1e-7 == pytest.approx(math.sqrt(p * D0 ** (p - 1)), rel=1e-4)
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda: kdv_prediction(0.5, 0.01, 1e-3), "`p` must be > 1"),
+    (lambda: kdv_prediction(1.5, 0.0, 1e-3), "`delta0` must be > 0"),
+    (lambda: kdv_prediction(1.5, 0.01, -1e-3), "`D` must be > 0"),
+    (lambda: piston_strain(1.5, 0.01, 0.0), "`velocity` must be > 0"),
+    (lambda: dsw_fronts([0.0], [0.0, 1.0, 2.0], [[0, 1, 0]], 1.0, level=3), "0 < level < 2"),
+])
+def test_bad_input_names_the_parameter(call, words):
+    with pytest.raises(ValueError, match=words):
+        call()
+
+
+def test_leading_peaks_refines_to_the_vertex():
+    n = np.arange(40.0)
+    y = np.exp(-0.5 * ((n - 30.3) / 2.0) ** 2) + 0.8 * np.exp(-0.5 * ((n - 20.0) / 2.0) ** 2)
+    pos, amp, gap = leading_peaks(y[None], n, 0.5)
+    assert abs(pos[0] - 30.3) < 0.05 and abs(amp[0] - 1.0) < 0.01 and gap[0] == 10.0
+    pos, _, _ = leading_peaks(y[None], n, 2.0)
+    assert np.isnan(pos[0])
+
+
+def test_lattice_dsw_leading_speed_matches_kdv_within_one_percent(piston_run):
+    p, D, run = piston_run
+    pred = kdv_prediction(p, D0, D)
+    fronts = dsw_fronts(run.t, run.n, run.strain, D, fit_from=0.3 * run.t[-1])
+    assert fronts.lead_speed == pytest.approx(pred.leading, rel=0.01)
+    # and it is the dispersive correction that matters: the sound speed is 1.7-6.7 % off
+    assert abs(fronts.lead_speed / pred.c0 - 1) > 0.5 * (pred.leading / pred.c0 - 1)
+
+
+def test_lattice_dsw_amplitude_grows_towards_twice_the_jump(piston_run):
+    p, D, run = piston_run
+    fronts = dsw_fronts(run.t, run.n, run.strain, D)
+    # the envelope (the amplitude breathes by ~2 % between samples for p = 3)
+    envelope = np.maximum.accumulate(fronts.amplitude[run.t >= 0.1 * run.t[-1]] / D)
+    assert envelope[-1] > envelope[0] + 0.1  # still growing ...
+    assert 1.8 < envelope[-1] < 2.0  # ... towards 2 D, from below
+
+
+def test_strain_behind_is_the_riemann_invariants(piston_run):
+    p, D, run = piston_run
+    pred = kdv_prediction(p, D0, D)
+    t = run.t[-1]
+    behind = run.n < 0.8 * pred.trailing * t  # between the piston and the trailing edge
+    assert np.mean(run.strain[-1, behind]) == pytest.approx(D, rel=0.02)
