@@ -22,6 +22,9 @@ from .summary import figures, point_rows, score_rows, to_csv, to_dataset
 
 __all__ = ["SweepFailed", "SweepInterrupted", "SweepResult", "run_sweep"]
 
+#: Rows of the point table in the report pages (summary.csv has them all).
+_TABLE_ROWS = 500
+
 
 class SweepFailed(Exception):
     """Points of a sweep that had to succeed failed (their errors are in the records)."""
@@ -164,9 +167,13 @@ class SweepResult:
         if errors:
             blocks += [Heading("Failed points"), Items(tuple(errors))]
         keys = [k for k in rows[0] if k not in ("key",)] if rows else []
+        shown = rows[:_TABLE_ROWS]
         blocks += [Heading("Points"),
                    Table(tuple(keys), tuple(tuple(_fmt(r.get(k)) for k in keys)
-                                            for r in rows))]
+                                            for r in shown))]
+        if len(rows) > len(shown):
+            blocks.append(Text(f"The first {len(shown)} of {len(rows)} points; all of them "
+                               "are in summary.csv."))
         blocks += _dict_table("Versions", manifest["versions"], ("package", "version"))
         return _write_all(out, blocks, images, files, f"hertzshock sweep: {self.sweep.name}")
 
