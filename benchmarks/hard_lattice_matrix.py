@@ -33,7 +33,7 @@ import numpy as np
 from lattice import INTEGRATORS, Chain, Hertz, State, simulate
 from lattice.errors import LatticeError
 from lattice.integrators import Auto, Composition
-from lattice.simulate import omega_max
+from lattice.simulate import omega_max, stability_bound
 
 P_VALUES = (0.2, 0.5, 0.9, 0.99, 1.01, 1.1, 1.5, 3.0, 5.0)
 D0_VALUES = (0.0, 1e-6, 1e-3, 1e-2, 1.0)
@@ -61,15 +61,34 @@ class Case:
     d0: float
     a: float
     integrator: str
+    #: ``dt = dt_factor * stability_bound`` instead of the default step (refusal cases).
+    dt_factor: float | None = None
 
     @property
     def id(self) -> str:
-        return f"p{self.p:g}-d{self.d0:g}-a{self.a:g}-{self.integrator}"
+        tail = "" if self.dt_factor is None else f"-dt{self.dt_factor:g}limit"
+        return f"p{self.p:g}-d{self.d0:g}-a{self.a:g}-{self.integrator}{tail}"
+
+    @property
+    def label(self) -> str:
+        tail = "" if self.dt_factor is None else f" (dt = {self.dt_factor:g} x limit)"
+        return self.integrator + tail
 
 
 def all_cases() -> list[Case]:
     return [Case(p, d0, a, name) for p in P_VALUES for d0 in D0_VALUES for a in AMPLITUDES
             for name in INTEGRATOR_NAMES]
+
+
+#: (p, d0, a) of the refusal cases: the hardest stiffness, the paper's sensitive case,
+#: the strongest hardening, a nearly linear law with a vanishing precompression.
+REFUSAL_KEYS = ((0.2, 0.0, 1e-8), (0.5, 1e-3, 1e-3), (5.0, 0.0, 1.0), (1.01, 1e-6, 1.0))
+
+
+def refusal_cases() -> list[Case]:
+    """Every fixed-step method asked for 1.5 times its stability limit: ValueError."""
+    fixed = [n for n, cls in INTEGRATORS.items() if issubclass(cls, Composition)]
+    return [Case(p, d0, a, name, 1.5) for p, d0, a in REFUSAL_KEYS for name in fixed]
 
 
 def end_time(p: float, d0: float, a: float) -> tuple[float, str]:
@@ -133,13 +152,15 @@ def run_case(case: Case) -> Outcome:
     integ = INTEGRATORS[case.integrator]()
     if isinstance(integ, Auto):
         integ = integ.choose(chain)
-    h_omega = math.nan
+    h_omega, dt = math.nan, None
+    if case.dt_factor is not None:
+        dt = float(case.dt_factor * stability_bound(chain, state, case.integrator))
     if isinstance(integ, Composition):
         w = omega_max(chain, state)
-        h_omega = integ.default_dt(w) * w
+        h_omega = (integ.default_dt(w) if dt is None else dt) * w
     t0 = time.perf_counter()
     try:
-        run = simulate(chain, state, times, case.integrator)
+        run = simulate(chain, state, times, case.integrator, dt=dt)
     except (LatticeError, ValueError) as exc:
         return Outcome(case, t_end, why, type(exc).__name__, str(exc), h_omega=h_omega,
                        seconds=time.perf_counter() - t0)
@@ -215,7 +236,7 @@ def table_rows(outcomes) -> list[tuple]:
     rows = []
     for o in outcomes:
         c = o.case
-        rows.append((f"{c.p:g}", f"{c.d0:g}", f"{c.a:g}", c.integrator, f"{o.t_end:.3g}", o.why,
+        rows.append((f"{c.p:g}", f"{c.d0:g}", f"{c.a:g}", c.label, f"{o.t_end:.3g}", o.why,
                      o.status if o.status == "finished" else f"refused: {o.status}",
                      o.method, ("smooth" if o.smooth else "non-smooth")
                      if o.status == "finished" else "",
@@ -232,9 +253,35 @@ HEADER = ("p", "d0", "amplitude", "integrator", "t_end", "t_end from", "outcome"
           "h w_max", "steps", "wall s")
 
 
+def summary_rows(outcomes) -> list[tuple]:
+    """Per integrator: cases, finished (smooth / non-smooth), refused, the largest
+    energy error and the largest error / bound ratio, the largest strain-sum error."""
+    rows = []
+    for name in dict.fromkeys(o.case.integrator for o in outcomes):
+        mine = [o for o in outcomes if o.case.integrator == name]
+        done = [o for o in mine if o.status == "finished"]
+        smooth = sum(o.smooth for o in done)
+        rows.append((name, str(len(mine)), f"{len(done)} ({smooth} / {len(done) - smooth})",
+                     str(len(mine) - len(done)),
+                     f"{max((o.energy_error for o in done), default=math.nan):.2e}",
+                     f"{max((o.energy_error / o.energy_bound for o in done), default=0):.2g}",
+                     f"{max((o.strain_sum_error for o in done), default=math.nan):.1e}",
+                     f"{sum(o.seconds for o in mine):.0f}"))
+    return rows
+
+
+SUMMARY = ("integrator", "cases", "finished (smooth / non-smooth)", "refused",
+           "max energy err", "max err / bound", "max strain-sum err", "wall s")
+
+
+def _table(header, rows) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header),
+            *("| " + " | ".join(r) + " |" for r in rows)]
+
+
 def markdown(outcomes) -> str:
-    lines = ["| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
-    lines += ["| " + " | ".join(r) + " |" for r in table_rows(outcomes)]
+    lines = _table(SUMMARY, summary_rows(outcomes)) + [""]
+    lines += _table(HEADER, table_rows(outcomes))
     return "\n".join(lines) + "\n"
 
 
@@ -244,8 +291,11 @@ def main(argv=None) -> int:
     ap.add_argument("--p", type=float, nargs="*", help="only these p")
     ap.add_argument("--integrators", nargs="*", choices=INTEGRATOR_NAMES,
                     help="only these integrators")
+    ap.add_argument("--refusals", action="store_true",
+                    help="the refusal cases (dt = 1.5 x the stability limit) instead")
     args = ap.parse_args(argv)
-    cases = [c for c in all_cases() if (not args.p or c.p in args.p)
+    cases = [c for c in (refusal_cases() if args.refusals else all_cases())
+             if (not args.p or c.p in args.p)
              and (not args.integrators or c.integrator in args.integrators)]
     outcomes = []
     t0 = time.perf_counter()

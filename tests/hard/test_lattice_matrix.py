@@ -12,7 +12,6 @@ suite keeps a slice.
 from __future__ import annotations
 
 import importlib.util
-import math
 import re
 import sys
 from pathlib import Path
@@ -20,9 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lattice import DOP853, INTEGRATORS, Chain, Hertz, IncompleteRunError, simulate
-from lattice.integrators import Composition
-from lattice.simulate import stability_bound
+from lattice import DOP853, Chain, Hertz, IncompleteRunError, simulate
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -101,21 +98,16 @@ def test_lattice_hard_energy_constants_match_their_calibration():
 
 
 # -- refusals: bad dt and bad tolerances ------------------------------------------------------
-FIXED_STEP = [name for name, cls in INTEGRATORS.items()
-              if isinstance(cls, type) and issubclass(cls, Composition)]
-
-
-@pytest.mark.parametrize("name", FIXED_STEP)
-@pytest.mark.parametrize("key", sorted(FAST))
-def test_lattice_hard_dt_above_stability_is_a_value_error(name, key):
-    p, d0, a = key
-    chain, state = M.chain_and_state(p, d0, a)
-    limit = stability_bound(chain, state, name)
-    assert math.isfinite(limit) and limit > 0
-    dt = float(1.5 * limit)
-    with pytest.raises(ValueError, match=rf"`dt` = {re.escape(repr(dt))} is beyond the "
-                       r"stability limit .*allowed: 0 < dt <= "):
-        simulate(chain, state, [1.0], name, dt=dt)
+@pytest.mark.parametrize("case", M.refusal_cases(), ids=lambda c: c.id)
+def test_lattice_hard_dt_above_stability_is_a_value_error(case):
+    """1.5 times the stability limit: refused before any step, naming `dt`, its value and
+    the allowed range."""
+    o = M.run_case(case)
+    assert o.status == "ValueError", (case.id, o.status, o.message)
+    check_outcome(o)
+    assert re.search(r"`dt` = [0-9.e+-]+ is beyond the stability limit [0-9.e+-]+ of "
+                     rf"'{case.integrator}' .*allowed: 0 < dt <= [0-9.e+-]+$", o.message)
+    assert o.steps == 0 and o.run is None
 
 
 def test_lattice_hard_dop853_refuses_a_tolerance_it_cannot_honour():

@@ -61,7 +61,9 @@ def test_caveat_appears_for_softening_with_opened_contacts(fig2b):
     assert f"min d0 + y = {0.001 + low:.3g} < 0" in text
     # names which scores converge and which do not, from the registry
     assert "robust scores (front_position, onset)" in text
-    assert "(l1, l2, linf, peak_amplitude, peak_position, shape, oscillation_energy)" in text
+    pointwise = [name for name, cls in SCORES.items() if cls.pointwise]
+    assert {"l1", "linf", "shape"} <= set(pointwise)
+    assert f"pointwise scores ({', '.join(pointwise)})" in text
     assert "numerical shock times of the detectors (paper, hump)" in text
 
 
