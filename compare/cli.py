@@ -8,6 +8,7 @@ and exit code 2, a failed run one line and exit code 1, never a traceback.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import json
 import os
@@ -26,6 +27,18 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
+
+
+@contextlib.contextmanager
+def _one_line_errors():
+    """The delegated modules (bench, demo) build plain argparse parsers: while one runs,
+    their usage errors are one line too (``ArgumentParser.error``, restored on exit)."""
+    original = argparse.ArgumentParser.error
+    argparse.ArgumentParser.error = _Parser.error
+    try:
+        yield
+    finally:
+        argparse.ArgumentParser.error = original
 
 
 def _out(path) -> Path:
@@ -225,15 +238,14 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = parser()
-    if not argv:
-        ap.print_usage(sys.stderr)
-        return 2
-    command, rest = argv[0], argv[1:]
+    command, rest = (argv[0], argv[1:]) if argv else ("", [])  # none: argparse says so
     try:
         if command in PASSTHROUGH:
-            return importlib.import_module(PASSTHROUGH[command]).main(rest)
+            with _one_line_errors():
+                return importlib.import_module(PASSTHROUGH[command]).main(rest)
         if command == "bench" and rest and rest[0] in BENCHES:
-            return importlib.import_module(BENCHES[rest[0]]).main(rest[1:])
+            with _one_line_errors():
+                return importlib.import_module(BENCHES[rest[0]]).main(rest[1:])
         args = ap.parse_args(argv)
         return args.func(args)
     except SystemExit as exc:  # argparse: 0 for --help, 2 for bad arguments

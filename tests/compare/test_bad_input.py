@@ -20,6 +20,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from compare import cli as compare_cli
 from compare.cli import main
 from compare.registries import names
 from compare.scene import SCENE_SCHEMA, Scene, SceneError, _toml
@@ -503,20 +504,21 @@ def test_cli_bad_argument_exits_2_one_line(argv, match, tmp_path, bad_scene, cap
 
 
 @pytest.mark.parametrize("argv", [["bench", "lattice", "--nope"], ["bench", "fv", "--nope"],
-                                  ["demo", "--nope"]])
-def test_cli_delegated_parsers_exit_2_without_traceback(argv, capsys):
-    code = main(argv)
-    err = capsys.readouterr().err
-    assert code == 2 and "Traceback" not in err
-    assert err.strip().splitlines()[-1].endswith("error: unrecognized arguments: --nope")
+                                  ["bench", "continuum", "--nope"], ["demo", "--nope"],
+                                  ["demo", "--out"]])
+def test_cli_delegated_parsers_exit_2_one_line(argv, capsys):
+    import argparse
+
+    line = _one_error_line(capsys, main(argv))
+    assert re.search(r"error: (unrecognized arguments: --nope|argument --out: expected one "
+                     r"argument) \(see `python -m .* --help`\)$", line), line
+    assert argparse.ArgumentParser.error is not compare_cli._Parser.error  # restored
 
 
-@pytest.mark.xfail(strict=True, reason="lattice.bench, continuum.fv.bench and compare.demo "
-                   "print argparse's usage block before the error line (their parsers are "
-                   "plain argparse; shock-time's is one line)")
-def test_cli_delegated_parsers_error_is_one_line(capsys):
-    assert main(["bench", "lattice", "--nope"]) == 2
-    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+def test_cli_no_command_is_one_line(capsys):
+    line = _one_error_line(capsys, main([]))
+    assert line == ("hertzshock: error: the following arguments are required: command "
+                    "(see `hertzshock --help`)")
 
 
 def test_cli_run_unwritable_out_exits_2_one_line(tmp_path, capsys):
