@@ -34,8 +34,9 @@ from ._registry import real, resolve
 from .align import Aligned
 
 __all__ = [
-    "SCORES", "FrontPosition", "L1", "L2", "Linf", "OscillationEnergy", "Onset",
-    "PeakAmplitude", "PeakPosition", "Score", "ScoreRecord", "Shape",
+    "SCORES", "FrontPosition", "L1", "L2", "LeadAmplitude", "LeadSpeed", "Linf",
+    "OscillationEnergy", "Onset", "PeakAmplitude", "PeakPosition", "Score", "ScoreRecord",
+    "Shape", "Wavelength",
     "best_shift", "evaluate", "front_positions", "get_score", "oscillation_part",
     "peaks", "records_to_table", "robust_scores",
 ]
@@ -144,6 +145,8 @@ class Score:
     name: ClassVar[str] = ""
     #: Follows the profile pointwise (no convergence in the sensitive regime); see 4.
     pointwise: ClassVar[bool] = True
+    #: One record per snapshot (False: one record for the whole run, e.g. ``onset``).
+    per_time: ClassVar[bool] = True
 
     def describe(self) -> dict:
         """The score's parameters."""
@@ -543,6 +546,7 @@ class Onset(Score):
     """
 
     name: ClassVar[str] = "onset"
+    per_time: ClassVar[bool] = False
     #: A threshold time, reached before the sensitive regime sets in: identical for dt
     #: from 0.01 to 3e-4 at p = 0.5, d0 = 0.001 (docs/hard-lattice.md).
     pointwise: ClassVar[bool] = False
@@ -582,11 +586,115 @@ class Onset(Score):
                             extra={"t_before": before})]
 
 
+# -- dispersive shocks -------------------------------------------------------------------
+def _lead(strain, n, level):
+    from .dispersive import leading_peaks
+
+    return leading_peaks(strain, n, level)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Leading(Score):
+    """Base of the scores of the leading oscillation (the foremost maximum above
+    ``level * amplitude``, :func:`compare.dispersive.leading_peaks`).
+
+    Parameters
+    ----------
+    level : float
+        ``0 < level < 2`` (default 0.5): maxima below ``level * amplitude`` do not count.
+    """
+
+    level: float = 0.5
+
+    def __post_init__(self) -> None:
+        v = real("level", self.level)
+        if not 0.0 < v < 2.0:
+            raise ValueError(f"`level` must satisfy 0 < level < 2, got {v!r}")
+        object.__setattr__(self, "level", v)
+
+    def both(self, aligned: Aligned):
+        level = self.level * aligned.amplitude
+        return (_lead(aligned.lattice, aligned.n, level),
+                _lead(aligned.continuum, aligned.n, level))
+
+
+@dataclass(frozen=True, kw_only=True)
+class LeadAmplitude(_Leading):
+    r"""Leading oscillation's amplitude, lattice minus continuum, relative to the
+    amplitude: :math:`(y_{lead} - Y_{lead}) / A`.  nan where either side has none
+    (a non-dispersive model never oscillates: its lead is its front maximum).
+    Extra: both amplitudes."""
+
+    name: ClassVar[str] = "lead_amplitude"
+
+    def values(self, aligned: Aligned) -> tuple[np.ndarray, dict]:
+        (_, al, _), (_, ac, _) = self.both(aligned)
+        return (al - ac) / aligned.amplitude, {"lattice_amplitude": al,
+                                               "continuum_amplitude": ac}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Wavelength(_Leading):
+    r"""Oscillation wavelength at the leading edge (distance from the leading maximum to
+    the next one, in contacts), relative: :math:`\lambda_Y / \lambda_y - 1`.  nan where
+    either side has fewer than two maxima above the level.  Extra: both wavelengths."""
+
+    name: ClassVar[str] = "wavelength"
+
+    def values(self, aligned: Aligned) -> tuple[np.ndarray, dict]:
+        (_, _, gl), (_, _, gc) = self.both(aligned)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            value = gc / gl - 1.0
+        return value, {"lattice_wavelength": gl, "continuum_wavelength": gc}
+
+
+@dataclass(frozen=True, kw_only=True)
+class LeadSpeed(_Leading):
+    r"""Speed of the leading oscillation, continuum over lattice, minus one.
+
+    One record: each speed is the slope of a least-squares line through the leading
+    maximum's positions at the snapshots with ``t >= fit_from * t_last`` (contacts per
+    unit lattice time); ``t`` is the last snapshot.  nan with fewer than two such
+    snapshots on either side.  Extra: both speeds.
+
+    Parameters
+    ----------
+    level : float
+        As for :class:`LeadAmplitude`.
+    fit_from : float
+        ``0 <= fit_from < 1`` (default 0.3): the train needs time to form.
+    """
+
+    name: ClassVar[str] = "lead_speed"
+    per_time: ClassVar[bool] = False
+    fit_from: float = 0.3
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        object.__setattr__(self, "fit_from", _fraction("fit_from", self.fit_from))
+
+    def __call__(self, aligned: Aligned) -> list[ScoreRecord]:
+        aligned = _check_aligned(aligned)
+        t = np.asarray(aligned.t, float)
+        use = t >= self.fit_from * t[-1]
+        speeds = []
+        for pos, _, _ in self.both(aligned):
+            ok = use & np.isfinite(pos)
+            speeds.append(float(np.polyfit(t[ok], pos[ok], 1)[0]) if ok.sum() >= 2
+                          else math.nan)
+        sl, sc = speeds
+        value = sc / sl - 1.0 if math.isfinite(sl) and sl != 0.0 else math.nan
+        return [ScoreRecord(score=self.name, t=float(t[-1]), T=float(aligned.T[-1]),
+                            value=value, params=self.describe(),
+                            extra={"lattice_speed": sl, "continuum_speed": sc})]
+
+
 # -- registry ----------------------------------------------------------------------------
 #: Score name -> class; the only list of scores.
 SCORES: dict[str, type[Score]] = {
     cls.name: cls for cls in (L1, L2, Linf, PeakAmplitude, PeakPosition, FrontPosition,
-                              Shape, Onset, OscillationEnergy)
+                              Shape, Onset, OscillationEnergy, LeadAmplitude, LeadSpeed,
+                              Wavelength)
 }
 
 

@@ -40,9 +40,13 @@ def values(name, al, **params):
     return np.array([r.value for r in get_score(name, **params)(al)])
 
 
+PER_TIME = [k for k, cls in SCORES.items() if cls.per_time]
+
+
 @pytest.mark.parametrize("name", [k for k in SCORES if k != "onset"])
 def test_identical_fields_score_zero(name):
-    y = sech_rows([0.0, 2.0, 5.0])
+    # two humps, so that the leading-oscillation scores (wavelength) are defined too
+    y = sech_rows([0.0, 2.0, 5.0]) + 0.7 * sech_rows([-20.0, -18.0, -15.0])
     v = values(name, aligned(y, y.copy()))
     np.testing.assert_allclose(v, 0.0, atol=1e-12)  # scores are O(1) quantities
 
@@ -200,16 +204,19 @@ def test_oscillation_energy_closed_form():
 def test_scores_vectorized_over_time_equal_row_by_row():
     y = sech_rows([0.0, 1.3, 4.1]) * np.array([[1.0], [1.05], [0.9]])
     Y = sech_rows([0.0, 1.0, 3.0])
-    full = records_to_table(evaluate(aligned(y, Y), [k for k in SCORES if k != "onset"]))
+    full = records_to_table(evaluate(aligned(y, Y), PER_TIME))
     rows = []
     for i in range(3):
         rows += records_to_table(evaluate(aligned(y[i:i + 1], Y[i:i + 1], t=[float(i)],
                                                   amplitude=A),
-                                          [k for k in SCORES if k != "onset"]))
+                                          PER_TIME))
     key = lambda r: (r["score"], r["t"])  # noqa: E731
     for a, b in zip(sorted(full, key=key), sorted(rows, key=key), strict=True):
         assert a["score"] == b["score"]
-        assert a["value"] == pytest.approx(b["value"], rel=1e-9, abs=1e-15)
+        if b["value"] is None:  # undefined (NaN) row by row: undefined vectorized too
+            assert a["value"] is None
+        else:
+            assert a["value"] == pytest.approx(b["value"], rel=1e-9, abs=1e-15)
 
 
 def test_registry_names_and_unknown_name_suggestion():
@@ -272,3 +279,40 @@ def test_scores_of_a_real_run_against_the_entropy_solution():
     shape = get_score("shape")(al)
     assert all(abs(r.extra["shift"]) < 1.0 for r in shape)  # no lag beyond a contact
     assert shape[-1].value > 5 * shape[len(shape) // 2].value  # shape error after T_s
+
+
+# -- dispersive shocks: the leading oscillation ------------------------------------------
+
+def _train(t, speed, amp=A, gap=10.0, front=200.0):
+    """Two humps travelling at ``speed``: the lead (amplitude ``amp``) and one ``gap``
+    contacts behind it at 0.6 of it."""
+    rows = []
+    for ti in t:
+        x = front + speed * ti
+        rows.append(amp / np.cosh(0.8 * (N - x)) + 0.6 * amp / np.cosh(0.8 * (N - x + gap)))
+    return np.array(rows)
+
+
+def test_leading_oscillation_scores_of_known_trains():
+    t = np.linspace(0.0, 100.0, 11)
+    lat = _train(t, 1.0)
+    con = _train(t, 1.1, amp=0.9 * A, gap=12.0)
+    al = aligned(lat, con, t=t, amplitude=A)
+    (speed,) = get_score("lead_speed")(al)
+    assert speed.value == pytest.approx(0.1, abs=2e-3)  # the fit is sub-cell accurate
+    assert speed.extra["lattice_speed"] == pytest.approx(1.0, abs=2e-3)
+    assert speed.t == 100.0 and speed.params == {"level": 0.5, "fit_from": 0.3}
+    amp = values("lead_amplitude", al)
+    np.testing.assert_allclose(amp, 0.1, atol=0.01)  # (A - 0.9 A) / A, sampling aside
+    wave = values("wavelength", al)
+    np.testing.assert_allclose(wave, 0.2, atol=0.02)  # 12 / 10 - 1, to the cell
+    none = aligned(lat, np.zeros_like(lat), t=t, amplitude=A)  # a model without a pulse
+    assert math.isnan(get_score("lead_speed")(none)[0].value)
+    assert np.isnan(values("wavelength", none)).all()
+
+
+def test_leading_oscillation_scores_validate():
+    with pytest.raises(ValueError, match=r"`level` must satisfy 0 < level < 2, got 2.0"):
+        get_score("lead_amplitude", level=2.0)
+    with pytest.raises(ValueError, match=r"`fit_from`"):
+        get_score("lead_speed", fit_from=1.0)
