@@ -228,8 +228,10 @@ def main(argv=None) -> int:
     report["wall_seconds"] = time.perf_counter() - t_start
     print(f"\nwall time {report['wall_seconds']:.0f} s")
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(report, indent=1, default=float) + "\n")
+        from compare._io import atomic_path  # written beside, renamed into place
+
+        with atomic_path(args.json) as tmp:
+            tmp.write_text(json.dumps(report, indent=1, default=float) + "\n")
     return 0
 
 

@@ -308,8 +308,10 @@ def main(argv=None) -> int:
         counts[o.status] = counts.get(o.status, 0) + 1
     print(f"{len(outcomes)} cases in {time.perf_counter() - t0:.0f} s: {counts}")
     if args.markdown:
-        args.markdown.parent.mkdir(parents=True, exist_ok=True)
-        args.markdown.write_text(markdown(outcomes))
+        from compare._io import atomic_path  # written beside, renamed into place
+
+        with atomic_path(args.markdown) as tmp:
+            tmp.write_text(markdown(outcomes), encoding="utf-8")
     return 0
 
 
