@@ -348,9 +348,7 @@ def test_scene_bad_value_names_file_key_value_and_allowed(case):
     msg = _check_error(info.value)
     where = f"[{table}] " if table else ""
     assert f"{where}{key} = " in msg, msg
-    shown = repr(value if key not in ("profile_times",) else value)
-    if isinstance(value, float) and math.isfinite(value):
-        shown = repr(float(_roundtrip_float(value)))
+    shown = repr(_roundtrip_float(value)) if isinstance(value, float) else repr(value)
     assert shown in msg, (shown, msg)
     assert "allowed: " in msg and msg.split("allowed: ", 1)[1].strip(), msg
 
