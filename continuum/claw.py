@@ -111,7 +111,8 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
         Our Python solver for ``flux``, or PyClaw's Fortran ``burgers_1D`` on the mapped
         variable ``u = 2 alpha (d0 + Y)`` (``p = 3`` only).
     max_steps : int, optional
-        Step budget; default ten times the CFL estimate of the steps needed.
+        Step budget of the whole run (all frames); default ten times the CFL estimate
+        of the steps needed.
     """
     if kind not in ("classic", "sharpclaw"):
         raise ValueError(f"`kind` = {kind!r} is unknown; allowed: 'classic', 'sharpclaw'")
@@ -177,6 +178,8 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
         t0 = _time.perf_counter()
         try:
             if t > solution.t:
+                # PyClaw's max_steps counts the steps of one call: keep it a total budget
+                solver.max_steps = budget - int(solver.status["numsteps"])
                 solver.evolve_to_time(solution, float(t))
         except Exception as exc:  # PyClaw raises bare Exception: translate it
             text = str(exc)

@@ -25,6 +25,7 @@ import numpy as np
 from ._checks import in_set, optional_fraction
 from .characteristics import characteristic_profile
 from .errors import BreakingError
+from .flux import CappedFlux
 from .lax_oleinik import lax_oleinik
 from .shock_time import shock_time
 from .solver import Outcome, Solver, floored_flux
@@ -33,6 +34,27 @@ __all__ = ["SAMPLES", "Characteristics", "LaxOleinik"]
 
 #: What an exact solver stores: exact cell averages, or point values at the centres.
 SAMPLES = ("averages", "centers")
+
+
+def _excess(flux, y: np.ndarray) -> np.ndarray:
+    """``f(y) - f(0)`` without the cancellation of the precompression's flux.
+
+    The potential ``U0(X0) + T (Y f'(Y) - f(Y))`` is defined up to a constant, and
+    ``f(0) = alpha delta0^c`` is one: over a long run (``T f(0)`` of order 1e12 for
+    ``delta0 = 1``) keeping it costs every digit of the cell averages of a small pulse
+    (a relative mass error of 0.2 was seen). ``alpha delta0^c expm1(c log1p(y / delta0))``
+    is the difference to full precision; a ``CappedFlux`` adds its linear part.
+    """
+    if isinstance(flux, CappedFlux):
+        lv, s = flux.level, float(flux.flux.df(flux.level))
+        return (_excess(flux.flux, np.maximum(y, lv)) + s * np.minimum(y - lv, 0.0)
+                - (float(_excess(flux.flux, np.array(max(0.0, lv)))) + s * min(-lv, 0.0)))
+    if flux.delta0 == 0.0:
+        return flux.f(y)
+    d0 = flux.delta0
+    with np.errstate(divide="ignore"):  # log1p(-1) = -inf: the clipped base, f = 0
+        rel = np.log1p(np.maximum(np.asarray(y, dtype=float) / d0, -1.0))
+    return flux.direction * flux.alpha * d0 ** flux.c * np.expm1(flux.c * rel)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -79,7 +101,8 @@ class _Exact(Solver):
             else:
                 y = self._point(flux, profile, edges, t)
                 slope = speed.df(y)
-                u = profile.antiderivative(edges - t * slope) + t * (y * slope - speed.f(y))
+                u = profile.antiderivative(edges - t * slope) + t * (y * slope
+                                                                     - _excess(speed, y))
                 out[k] = np.diff(u) / grid.dx
         return Outcome(out)
 
