@@ -24,7 +24,7 @@ from .field import ContinuumField, FieldStats
 from .flux import Flux
 from .fv import LIMITERS, TIME_STEPPERS, ContactLossError, Godunov, Grid, Muscl, WavePropagation
 from .lax_oleinik import Shocks, lax_oleinik, shocks
-from .profiles import Custom, Profile, Sech, Step
+from .profiles import Custom, Front, Profile, Sech, Step
 from .riemann import RiemannSolution, osher_flux, riemann
 from .shock_time import ShockPrediction, shock_time
 from .solve import SOLVERS, get_solver, solve
@@ -39,6 +39,7 @@ __all__ = [
     "Custom",
     "FieldStats",
     "Flux",
+    "Front",
     "Godunov",
     "Grid",
     "IncompleteRunError",

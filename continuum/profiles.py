@@ -20,7 +20,7 @@ from scipy import integrate
 from ._checks import finite, positive
 from .errors import ContinuumError
 
-__all__ = ["Custom", "Profile", "Sech", "Step"]
+__all__ = ["Custom", "Front", "Profile", "Sech", "Step"]
 
 
 def _edges(edges: object) -> np.ndarray:
@@ -253,6 +253,71 @@ class Step(Profile):
             f"`domain` is required for the mass of Step(left={self.left}, right={self.right}): "
             "a step with a non-zero state has infinite mass; pass domain=(lo, hi)"
         )
+
+
+@dataclass(frozen=True, kw_only=True)
+class Front(Profile):
+    """A smooth compressive front: the strain ``a`` behind (``X < center``), 0 ahead.
+
+    .. math::
+
+        Y_0(X) = \\frac{a}{2}\\big(1 - \\tanh u\\big), \\quad u = b (X - X_c), \\qquad
+        U_0(X) = \\frac{a}{2}\\Big(X - X_c - \\frac{\\log\\cosh u}{b}\\Big),
+
+    the initial data of a dispersive shock (a piston's wave, issue 9): a right-moving
+    front steepens into a shock for p > 1 (a dispersive shock on the lattice). ``log
+    cosh`` is evaluated as ``|u| + log1p(exp(-2|u|)) - log 2`` (no overflow).
+
+    Parameters
+    ----------
+    a : float
+        Strain behind the front, ``0 < a < inf``.
+    b : float
+        Inverse width, ``0 < b < inf``.
+    center : float
+        Position ``X_c`` of the half-height, finite.
+    """
+
+    a: float = 0.001
+    b: float = 0.3
+    center: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "a", positive("a", self.a))
+        object.__setattr__(self, "b", positive("b", self.b))
+        object.__setattr__(self, "center", finite("center", self.center))
+
+    @property
+    def width(self) -> float:  # type: ignore[override]
+        """Length scale ``1 / b``."""
+        return 1.0 / self.b
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        """``(0, a)``, approached far ahead and far behind."""
+        return (0.0, self.a)
+
+    def _u(self, x: np.ndarray | float) -> np.ndarray:
+        return self.b * (np.asarray(x, dtype=float) - self.center)
+
+    def __call__(self, x: np.ndarray | float) -> np.ndarray:
+        """``a (1 - tanh(b (x - center))) / 2``, same shape as ``x``."""
+        return 0.5 * self.a * (1.0 - np.tanh(self._u(x)))
+
+    def derivative(self, x: np.ndarray | float) -> np.ndarray:
+        """``-(a b / 2) sech^2(u)``, same shape as ``x``."""
+        e = np.exp(-np.abs(self._u(x)))
+        return -0.5 * self.a * self.b * (2.0 * e / (1.0 + e * e)) ** 2
+
+    def antiderivative(self, x: np.ndarray | float) -> np.ndarray:
+        """``(a / 2) (x - center - log(cosh u) / b)`` (zero at the center)."""
+        u = self._u(x)
+        logcosh = np.abs(u) + np.log1p(np.exp(-2.0 * np.abs(u))) - math.log(2.0)
+        return 0.5 * self.a * (u - logcosh) / self.b
+
+    def _total_mass(self) -> float:
+        raise ValueError(f"`domain` is required for the mass of Front(a={self.a}): the "
+                         "strain behind the front extends without end; pass domain=(lo, hi)")
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -116,3 +116,30 @@ def test_custom_quadrature_matches_the_exact_sech():
     np.testing.assert_allclose(c.cell_averages(edges), s.cell_averages(edges), rtol=1e-12)
     assert c.mass() == pytest.approx(s.mass(), rel=1e-10)
     assert c.bounds[1] == pytest.approx(0.01, rel=1e-15)
+
+
+# --- Front: a smooth compressive front (the dispersive-shock initial data) ---------------
+
+def test_front_values_derivative_antiderivative_and_averages():
+    from scipy.integrate import quad
+
+    from continuum import Front
+
+    f = Front(a=0.001, b=0.3, center=50.0)
+    x = np.linspace(-400.0, 500.0, 31)
+    assert f(50.0) == pytest.approx(0.0005, rel=1e-15) and f.bounds == (0.0, 0.001)
+    assert f(-1e6) == pytest.approx(0.001, rel=1e-15) and f(1e6) == 0.0
+    h = 1e-4  # central differences: error ~ h^2 |f'''| / 6
+    np.testing.assert_allclose((f(x + h) - f(x - h)) / (2 * h), f.derivative(x),
+                               atol=1e-12)
+    np.testing.assert_allclose((f.antiderivative(x + h) - f.antiderivative(x - h)) / (2 * h),
+                               f(x), atol=1e-11)
+    assert np.isfinite(f.antiderivative(np.array([-1e10, 1e10]))).all()
+    e = np.linspace(-200.0, 300.0, 11)
+    ref = [quad(f, e[i], e[i + 1], epsabs=1e-17)[0] / (e[i + 1] - e[i]) for i in range(10)]
+    np.testing.assert_allclose(f.cell_averages(e), ref, rtol=1e-12, atol=1e-18)
+    assert f.mass((0.0, 100.0)) == pytest.approx(0.05, rel=1e-12)  # antisymmetric about 50
+    with pytest.raises(ValueError, match="`domain` is required"):
+        f.mass()
+    with pytest.raises(ValueError, match="`a`"):
+        Front(a=0.0)
