@@ -47,6 +47,9 @@ class State:
     def from_displacement(cls, chain: Chain, u, v, *, walls=(0.0, 0.0), winding=0.0):
         """A state from bead displacements and velocities, each shape (sites,)."""
         n = chain.sites
+        if isinstance(walls, str | bytes) or not hasattr(walls, "__len__") or len(walls) != 2:
+            raise TypeError(f"`walls` must be a pair (left, right) of wall positions, got "
+                            f"{check.show(walls)}")
         walls = (check.finite("walls[0]", walls[0]), check.finite("walls[1]", walls[1]))
         return cls(
             u=check.array("u", u, (n,)),
