@@ -296,6 +296,30 @@ def _series(case, method: str, levels: int, repeats: int, warmup: bool, first, o
     return records
 
 
+def _check_options(options) -> dict:
+    """``{solver name: {option: value}}``, each set checked by building the solver: a bad
+    option is an error here, not a study of failed runs."""
+    from continuum.solve import SOLVERS, get_solver
+
+    if options is None:
+        return {}
+    if not isinstance(options, dict):
+        raise TypeError(f"`options` must be a dict {{solver name: {{option: value}}}}, got "
+                        f"{options!r}")
+    for method, opts in options.items():
+        if method not in SOLVERS:
+            raise ValueError(f"`options` key {method!r} is not a continuum solver; allowed: "
+                             f"{tuple(SOLVERS)}")
+        if not isinstance(opts, dict):
+            raise TypeError(f"`options`[{method!r}] must be a dict of {method}'s options, got "
+                            f"{opts!r}")
+        try:
+            get_solver(method, **opts)
+        except (TypeError, ValueError) as exc:
+            raise type(exc)(f"`options`[{method!r}]: {exc}") from None
+    return {method: dict(opts) for method, opts in options.items()}
+
+
 def _study(kind, cases, *, methods, levels, repeats, warmup, cells, dt, metric, options):
     from continuum import solve
 
@@ -307,7 +331,7 @@ def _study(kind, cases, *, methods, levels, repeats, warmup, cells, dt, metric, 
         cells = _check_int("cells", cells, 1, 10**8)
     if dt is not None and not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
         raise ValueError(f"`dt` must be a finite number with 0 < dt, got {dt!r}")
-    options = dict(options or {})
+    options = _check_options(options)
     cont, latt = _split_methods(methods)
     records, orders = [], {}
     for case in _cases(cases):

@@ -609,6 +609,16 @@ def test_run_refuses_what_is_not_a_scene(value, error, match):
     ({"methods": ["auto"]}, ValueError, r"`methods` entry 'auto' .*allowed"),
     ({"metric": "l3"}, ValueError, r"`metric` must be one of \('l1', 'l2', 'linf'\), "
                                    r"got 'l3'"),
+    ({"options": 3}, TypeError, r"`options` must be a dict \{solver name: \{option: value\}\}, "
+                                r"got 3"),
+    ({"options": {"nosuch": {}}}, ValueError, r"`options` key 'nosuch' is not a continuum "
+                                              r"solver; allowed: \('characteristics'"),
+    ({"options": {"muscl": 3}}, TypeError, r"`options`\['muscl'\] must be a dict of muscl's "
+                                           r"options, got 3"),
+    ({"options": {"muscl": {"limiter": "x"}}}, ValueError, r"`options`\['muscl'\]: `limiter` "
+                                                           r"must be one of .* got 'x'"),
+    ({"options": {"godunov": {"width": 2}}}, TypeError, r"`options`\['godunov'\]: .*no "
+                                                        r"option.*width.*allowed"),
 ])
 @pytest.mark.parametrize("study", ["converge", "work_precision"])
 def test_studies_refuse_bad_parameters(study, kwargs, error, match):
