@@ -67,6 +67,10 @@ class ContinuumField:
     meta : dict
         Everything needed to rerun: ``method``, ``options``, ``flux``, ``grid``,
         ``profile``, ``values`` (``"averages"`` or ``"centers"``).
+    velocity : ndarray, shape (n_t, n_x), or None
+        The second field of the two-field methods (``psystem_*``, ``longwave_pypde``):
+        ``W = -v`` (minus the bead velocity, see :mod:`continuum.psystem`); None for the
+        scalar methods.
     """
 
     t: np.ndarray
@@ -74,6 +78,7 @@ class ContinuumField:
     strain: np.ndarray
     stats: FieldStats
     meta: dict = field(repr=False)
+    velocity: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         t = np.asarray(self.t, dtype=float)
@@ -90,6 +95,13 @@ class ContinuumField:
         for name, arr in (("t", t), ("x", x), ("strain", strain)):
             arr.flags.writeable = False
             object.__setattr__(self, name, arr)
+        if self.velocity is not None:
+            vel = np.array(self.velocity, dtype=float)
+            if vel.shape != strain.shape:
+                raise ValueError(f"`velocity` must have the shape of `strain` {strain.shape}, "
+                                 f"got {vel.shape}")
+            vel.flags.writeable = False
+            object.__setattr__(self, "velocity", vel)
 
     @property
     def dx(self) -> float:
@@ -109,6 +121,9 @@ class ContinuumField:
 
         data = {"strain": (("t", "x"), np.array(self.strain),
                            {"long_name": "strain Y", "values": self.meta.get("values", "")})}
+        if self.velocity is not None:
+            data["velocity"] = (("t", "x"), np.array(self.velocity),
+                                {"long_name": "W = -(bead velocity)"})
         attrs = {"source": "continuum", "method": self.meta.get("method", ""),
                  "meta": json.dumps(self.meta, default=str),
                  "stats": json.dumps(asdict(self.stats))}

@@ -105,11 +105,15 @@ def floored_flux(flux, profile: Profile, theta: float | None, who: str):
 class Outcome:
     """What :meth:`Solver._solve` returns: the strain and the counters (internal)."""
 
-    __slots__ = ("compute_seconds", "max_cfl", "rhs_evaluations", "steps", "strain")
+    __slots__ = ("compute_seconds", "max_cfl", "rhs_evaluations", "steps", "strain",
+                 "velocity")
 
     def __init__(self, strain: np.ndarray, *, steps: int = 0, max_cfl: float | None = None,
-                 rhs_evaluations: int = 0, compute_seconds: float | None = None):
+                 rhs_evaluations: int = 0, compute_seconds: float | None = None,
+                 velocity: np.ndarray | None = None):
         self.strain, self.steps, self.max_cfl = strain, steps, max_cfl
+        #: A second field of the two-field (p-system) methods, shape of ``strain``.
+        self.velocity = velocity
         self.rhs_evaluations = rhs_evaluations
         #: Seconds of the computation proper, when the method can tell them apart from
         #: compilation (py-pde compiles every new stepper); else the whole call is timed.
@@ -193,4 +197,4 @@ class Solver(ABC):
         meta = {"method": self.name, "options": self.options(), "flux": flux_meta(flux),
                 "grid": grid.to_dict(), "profile": repr(profile), "values": self.values}
         return ContinuumField(t=times, x=grid.centers, strain=out.strain, stats=stats,
-                              meta=meta)
+                              meta=meta, velocity=out.velocity)
