@@ -19,7 +19,7 @@ import numpy as np
 from .plan import Plan
 from .scene import Scene, SceneError
 
-__all__ = ["continuum_setup", "lattice_setup"]
+__all__ = ["continuum_setup", "initial_profile", "lattice_setup"]
 
 
 def lattice_setup(scene: Scene, plan: Plan):
@@ -40,17 +40,33 @@ def lattice_setup(scene: Scene, plan: Plan):
         return chain, State.piston(chain, fx["piston"]["velocity"])
     ini, eps = scene.initial, scene.eps
     X = eps * chain.contacts.astype(float)
-    z = np.clip(ini["b"] * (X - plan.center), -700.0, 700.0)
-    y0 = ini["a"] / np.cosh(z)
-    dy0 = -ini["b"] * np.tanh(z) * y0
+    profile = initial_profile(scene, plan.center)
+    y0, dy0 = profile(X), profile.derivative(X)
     phi = np.sqrt(scene.p) * (scene.delta0 + y0) ** ((scene.p - 1) / 2)
     rate = -ini["direction"] * eps * phi * dy0
-    return chain, State.from_strain(chain, y0, rate)
+    state = State.from_strain(chain, y0, rate)
+    if ini["profile"] == "front":
+        # the compressed part moves at the simple wave's V = int_0^a phi, the chain ahead
+        # is at rest, and the left wall moves with the part behind it: a piston at V
+        speed = -float(state.v[-1])
+        state = State(u=state.u, v=state.v + speed, walls=state.walls,
+                      piston_velocity=speed, kind="front")
+    return chain, state
+
+
+def initial_profile(scene: Scene, center: float = 0.0):
+    """The continuum profile of ``scene``'s ``[initial]`` table, centred at ``center``:
+    ``continuum.Sech`` (``profile = "sech"``) or ``continuum.Front`` (``"front"``)."""
+    from continuum import Front, Sech
+
+    ini = scene.initial
+    kind = {"sech": Sech, "front": Front}[ini["profile"]]
+    return kind(a=ini["a"], b=ini["b"], center=center)
 
 
 def continuum_setup(scene: Scene, plan: Plan, n_contacts: int, first_contact: int):
     """Flux, profile and grid covering the chain's contacts ``X = eps n``."""
-    from continuum import Flux, Sech
+    from continuum import Flux
     from continuum.fv import Grid
 
     if scene.effects["striker"] is not None or scene.effects["piston"] is not None:
@@ -58,7 +74,7 @@ def continuum_setup(scene: Scene, plan: Plan, n_contacts: int, first_contact: in
                          "profile; a striker or piston scene compares no continuum")
     ini, eps = scene.initial, scene.eps
     flux = Flux(p=scene.p, delta0=scene.delta0, direction=ini["direction"])
-    profile = Sech(a=ini["a"], b=ini["b"], center=plan.center)
+    profile = initial_profile(scene, plan.center)
     lo = eps * (first_contact - 0.5)
     hi = eps * (first_contact + n_contacts - 0.5)
     return flux, profile, lambda cells_per_site: Grid(

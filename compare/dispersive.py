@@ -111,30 +111,44 @@ def kdv_prediction(p: float, delta0: float, D: float) -> KdVPrediction:
                          lead_amplitude=2 * D, ratio=r)
 
 
-def leading_peaks(strain: np.ndarray, n: np.ndarray, level: float):
-    """Per row: position, value of the foremost local maximum above ``level``, and the
-    distance back to the next maximum above ``level`` (the local wavelength at the
-    leading edge); NaN where there is none.
+def leading_peaks(strain: np.ndarray, n: np.ndarray, level: float,
+                  prominence: float = 0.05):
+    """Per row: position, value of the foremost oscillation maximum above ``level``, and
+    the distance back to the next one (the local wavelength at the leading edge); NaN
+    where there is none.
 
-    The maximum is refined by the parabola through its three samples (as
+    An oscillation maximum is a local maximum above ``level`` that rises at least
+    ``prominence * level`` above the local minimum just behind it: rounding ripples on a
+    monotone front are not oscillations, so a model without dispersion has none.  The
+    maximum is refined by the parabola through its three samples (as
     :func:`compare.scores.peaks`).  Positions are in contact index units.
     """
     strain = np.atleast_2d(np.asarray(strain, float))
     n = np.asarray(n, float)
     pos = np.full(strain.shape[0], np.nan)
     amp, gap = pos.copy(), pos.copy()
+    rise = prominence * level
     for i, y in enumerate(strain):
         inner = y[1:-1]
         idx = np.flatnonzero((inner > y[:-2]) & (inner >= y[2:]) & (inner > level)) + 1
-        if idx.size == 0:
+        keep = []
+        for j in idx[::-1]:  # from the front backwards
+            k = j
+            while k > 0 and y[k - 1] <= y[k]:
+                k -= 1  # down to the minimum behind the maximum
+            if y[j] - y[k] > rise:
+                keep.append(j)
+                if len(keep) == 2:
+                    break
+        if not keep:
             continue
-        j = idx[-1]
+        j = keep[0]
         c = y[j - 1] - 2 * y[j] + y[j + 1]
         shift = 0.5 * (y[j - 1] - y[j + 1]) / c if c < 0 else 0.0
         pos[i] = n[j] + shift * (n[j + 1] - n[j])
         amp[i] = y[j] - (y[j - 1] - y[j + 1]) ** 2 / (8 * c) if c < 0 else y[j]
-        if idx.size > 1:
-            gap[i] = n[j] - n[idx[-2]]
+        if len(keep) > 1:
+            gap[i] = n[j] - n[keep[1]]
     return pos, amp, gap
 
 
@@ -193,3 +207,35 @@ def dsw_fronts(t, n, strain, D: float, level: float = 0.5, fit_from: float = 0.0
     return DSWFronts(lead_speed=speed, lead_amplitude=float(amp[-1]),
                      wavelength=float(gap[-1]), t=t, position=pos, amplitude=amp,
                      spacing=gap)
+
+
+def dsw_table(result, level: float = 0.5, fit_from: float = 0.3) -> list[dict]:
+    """The dispersive-shock rows of a front scene's result: the KdV prediction, the
+    lattice's leading oscillation and each continuum method's, side by side.
+
+    Rows ``{"source", "lead_speed", "lead_speed_vs_kdv", "lead_amplitude_over_D",
+    "wavelength"}``: ``source`` is ``"KdV / Whitham"``, ``"lattice"`` or a method name
+    (its field sampled at the contacts, as the scores see it).  Empty unless the scene's
+    profile is a ``"front"`` on ``d0 > 0`` with ``p > 1`` and a lattice run with at least
+    two snapshots.
+    """
+    scene, run = result.scene, result.lattice
+    initial = getattr(scene, "initial", None) or {}
+    if (initial.get("profile") != "front" or run is None or run.t.size < 2
+            or scene.p <= 1 or scene.delta0 <= 0):
+        return []
+    D = scene.initial["a"]
+    pred = kdv_prediction(scene.p, scene.delta0, D)
+    rows = [{"source": "KdV / Whitham", "lead_speed": pred.leading, "lead_speed_vs_kdv": 0.0,
+             "lead_amplitude_over_D": 2.0, "wavelength": math.nan}]
+    sides = {"lattice": (run.t, run.strain)}
+    for method, al in result.aligned.items():
+        sides[method] = (al.t, al.continuum)
+    for name, (t, strain) in sides.items():
+        f = dsw_fronts(t, run.n if name == "lattice" else result.aligned[name].n, strain, D,
+                       level=level, fit_from=fit_from * float(np.max(t)))
+        rows.append({"source": name, "lead_speed": f.lead_speed,
+                     "lead_speed_vs_kdv": f.lead_speed / pred.leading - 1,
+                     "lead_amplitude_over_D": f.lead_amplitude / D,
+                     "wavelength": f.wavelength})
+    return rows

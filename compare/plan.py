@@ -111,11 +111,13 @@ class Plan:
 
 
 def _predict(scene: Scene):
-    from continuum import Flux, Sech, shock_time
+    from continuum import Flux, shock_time
+
+    from .bridge import initial_profile
 
     ini = scene.initial
     pred = shock_time(Flux(p=scene.p, delta0=scene.delta0, direction=ini["direction"]),
-                      Sech(a=ini["a"], b=ini["b"]), theta=scene.outputs["theta"])
+                      initial_profile(scene), theta=scene.outputs["theta"])
     return pred.time / scene.eps, pred.degenerate, pred.reason
 
 

@@ -106,6 +106,27 @@ def _shock_blocks(shock, eps: float, level: int = 2) -> list:
     return blocks
 
 
+def _dsw_blocks(result, level: int = 2) -> list:
+    """A front scene's dispersive shock: KdV against the lattice and each model."""
+    from .dispersive import dsw_table
+
+    rows = dsw_table(result)
+    if not rows:
+        return []
+    keys = ("source", "lead_speed", "lead_speed_vs_kdv", "lead_amplitude_over_D",
+            "wavelength")
+    s = result.scene
+    return [Heading("Dispersive shock", level),
+            Text(f"The leading oscillation (the foremost maximum above D/2, D = a = "
+                 f"{_fmt(s.initial['a'])}, D/d0 = {_fmt(s.initial['a'] / s.delta0)}): its "
+                 "speed fitted over the last 70 % of the snapshots (contacts per unit "
+                 "time), against the weakly nonlinear prediction c0 [1 + (p - 1) D / (3 "
+                 "d0)], its last amplitude over D (KdV: 2) and the distance to the next "
+                 "maximum (contacts). A model without dispersion has no oscillation (nan): "
+                 "there the Burgers reduction stops agreeing with the chain."),
+            Table(keys, tuple(tuple(_fmt(r[k]) for k in keys) for r in rows))]
+
+
 def _sensitivity_table(records: list) -> Table:
     """``T_S`` of each detector setting (rows) against the noise tolerance ``tol``."""
     keys = [k for k in dict.fromkeys(k for r in records for k in r) if k not in ("tol", "time")]
@@ -228,6 +249,7 @@ def _result_blocks(result, images: dict, level: int, prefix: str,
     if result.plan is not None:
         blocks += [Heading("Plan", level), Items(tuple(result.plan.describe()))]
     blocks += _shock_blocks(result.shock, float(result.scene.eps), level)
+    blocks += _dsw_blocks(result, level)
     for section, title in (("profiles", "Strain profiles"), ("spacetime", "Space-time")):
         if section in shots:
             blocks += [Heading(title, level), shots[section]]

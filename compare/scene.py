@@ -183,7 +183,7 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
     "": {"name": (_string, "scene"), "description": (_string, "")},
     "material": {"p": (_number(0, 50, lo_open=True), 1.5),
                  "delta0": (_number(0, 10), 0.0)},
-    "initial": {"profile": (_choice("sech"), "sech"),
+    "initial": {"profile": (_choice("sech", "front"), "sech"),
                 "a": (_number(0, 10, lo_open=True), 0.01),
                 "b": (_number(0, 100, lo_open=True), 0.3),
                 "eps": (_number(0, 10, lo_open=True), 1.0),
@@ -308,6 +308,13 @@ class Scene:
         if not fx["contact_loss"] and p != round(p):
             raise SceneError(f"{self.source}: [effects] contact_loss = false needs an integer "
                              f"p (the bonded law), got [material] p = {p!r}")
+        if self.initial["profile"] == "front" and (
+                self.initial["direction"] != 1 or self.chain["boundary"] != "fixed"
+                or fx["piston"] or fx["striker"]):
+            raise SceneError(f"{self.source}: [initial] profile = 'front' (a compressed "
+                             "chain behind a right-moving front, its left wall a piston) "
+                             "needs direction = 1, [chain] boundary = 'fixed' and no "
+                             "striker or piston")
         if fx["piston"] and self.chain["boundary"] != "fixed":
             raise SceneError(f"{self.source}: [effects] piston needs [chain] boundary = "
                              f"'fixed', got {self.chain['boundary']!r}")

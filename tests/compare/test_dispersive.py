@@ -100,3 +100,66 @@ def test_strain_behind_is_the_riemann_invariants(piston_run):
     t = run.t[-1]
     behind = run.n < 0.8 * pred.trailing * t  # between the piston and the trailing edge
     assert np.mean(run.strain[-1, behind]) == pytest.approx(D, rel=0.02)
+
+
+# --- a front scene: the lattice's DSW against KdV and a model without dispersion ---------
+
+FRONT = """
+name = "front"
+[material]
+p = 1.5
+delta0 = 0.01
+[initial]
+profile = "front"
+a = 0.001
+b = 0.3
+[solvers.lattice]
+[solvers.wave_propagation]
+[outputs]
+profile_times = [0.0, "1 Ts", "2 Ts", "4 Ts"]
+shock_time = "predicted"
+scores = ["lead_speed", "lead_amplitude"]
+"""
+
+
+@pytest.fixture(scope="module")
+def front_result():
+    from compare.run import run
+    from compare.scene import Scene
+
+    return run(Scene.from_toml(FRONT, source="front.toml"))
+
+
+def test_front_scene_starts_as_the_pistons_simple_wave(front_result):
+    from compare.bridge import lattice_setup
+
+    res = front_result
+    _, state = lattice_setup(res.scene, res.plan)
+    # the wall moves with the compressed part: V = int_0^a phi, to the sum's O(b^2) error
+    assert state.piston_velocity == pytest.approx(piston_velocity(1.5, D0, 0.001), rel=1e-3)
+    assert state.v[-1] == 0.0 and state.v[0] == pytest.approx(state.piston_velocity)
+
+
+def test_front_scene_dsw_table_and_report(front_result, tmp_path):
+    from compare.dispersive import dsw_table
+
+    rows = {r["source"]: r for r in dsw_table(front_result)}
+    kdv = kdv_prediction(1.5, D0, 0.001)
+    assert rows["KdV / Whitham"]["lead_speed"] == kdv.leading
+    assert rows["lattice"]["lead_speed"] == pytest.approx(kdv.leading, rel=0.01)
+    assert 1.3 < rows["lattice"]["lead_amplitude_over_D"] < 2.0
+    assert math.isnan(rows["wave_propagation"]["lead_speed"])  # no dispersion, no train
+    front_result.write(tmp_path)
+    text = (tmp_path / "report.md").read_text()
+    assert "## Dispersive shock" in text and "KdV / Whitham" in text
+
+
+def test_front_scene_refuses_what_it_cannot_set_up():
+    from compare.scene import Scene, SceneError
+
+    for change, words in (("direction = -1", "direction = 1"),
+                          ('boundary = "periodic"', "boundary = 'fixed'")):
+        text = FRONT.replace("b = 0.3", f"b = 0.3\n{change}") if "direction" in change \
+            else FRONT + f"[chain]\n{change}\n"
+        with pytest.raises(SceneError, match=words):
+            Scene.from_toml(text, source="front.toml")
