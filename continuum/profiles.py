@@ -112,7 +112,35 @@ class Profile(ABC):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Sech(Profile):
+class _Scaled(Profile):
+    """A profile ``a F(b (x - center))`` living on ``[0, a]``: the checks of ``a``, ``b``,
+    ``center``, the length scale ``1 / b`` and the scaled coordinate ``u``."""
+
+    a: float
+    b: float
+    center: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "a", positive("a", self.a))
+        object.__setattr__(self, "b", positive("b", self.b))
+        object.__setattr__(self, "center", finite("center", self.center))
+
+    @property
+    def width(self) -> float:  # type: ignore[override]
+        """Length scale ``1 / b``."""
+        return 1.0 / self.b
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        """``(0, a)``: the infimum 0 is approached far ahead (in the tails)."""
+        return (0.0, self.a)
+
+    def _u(self, x: np.ndarray | float) -> np.ndarray:
+        return self.b * (np.asarray(x, dtype=float) - self.center)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Sech(_Scaled):
     """The paper's pulse.
 
     .. math::
@@ -138,24 +166,6 @@ class Sech(Profile):
     a: float = 0.01
     b: float = 0.3
     center: float = 0.0
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "a", positive("a", self.a))
-        object.__setattr__(self, "b", positive("b", self.b))
-        object.__setattr__(self, "center", finite("center", self.center))
-
-    @property
-    def width(self) -> float:  # type: ignore[override]
-        """Length scale ``1 / b``."""
-        return 1.0 / self.b
-
-    @property
-    def bounds(self) -> tuple[float, float]:
-        """``(0, a)``: the infimum 0 is approached in the tails."""
-        return (0.0, self.a)
-
-    def _u(self, x: np.ndarray | float) -> np.ndarray:
-        return self.b * (np.asarray(x, dtype=float) - self.center)
 
     @staticmethod
     def _sech(u: np.ndarray) -> np.ndarray:
@@ -256,7 +266,7 @@ class Step(Profile):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Front(Profile):
+class Front(_Scaled):
     """A smooth compressive front: the strain ``a`` behind (``X < center``), 0 ahead.
 
     .. math::
@@ -281,24 +291,6 @@ class Front(Profile):
     a: float = 0.001
     b: float = 0.3
     center: float = 0.0
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "a", positive("a", self.a))
-        object.__setattr__(self, "b", positive("b", self.b))
-        object.__setattr__(self, "center", finite("center", self.center))
-
-    @property
-    def width(self) -> float:  # type: ignore[override]
-        """Length scale ``1 / b``."""
-        return 1.0 / self.b
-
-    @property
-    def bounds(self) -> tuple[float, float]:
-        """``(0, a)``, approached far ahead and far behind."""
-        return (0.0, self.a)
-
-    def _u(self, x: np.ndarray | float) -> np.ndarray:
-        return self.b * (np.asarray(x, dtype=float) - self.center)
 
     def __call__(self, x: np.ndarray | float) -> np.ndarray:
         """``a (1 - tanh(b (x - center))) / 2``, same shape as ``x``."""
