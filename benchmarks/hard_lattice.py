@@ -7,8 +7,8 @@ each re-closure is an impact with unbounded stiffness (:math:`F' = p x^{p-1}`).
 
 Run from the repository root::
 
-    .venv/bin/python benchmarks/hard_lattice.py            # full (~6 min on one core)
-    .venv/bin/python benchmarks/hard_lattice.py --quick    # no dop853 part (~1 min)
+    .venv/bin/python benchmarks/hard_lattice.py            # full (~7 min, dop853 ~6 of it)
+    .venv/bin/python benchmarks/hard_lattice.py --quick    # no dop853 part (~15 s)
     .venv/bin/python benchmarks/hard_lattice.py --json out/hard_lattice.json
 
 It prints
@@ -24,7 +24,8 @@ It prints
     amplitude and position, front position, L1/L2 norms, the detectors' shock times and
     the registered scores against one fixed continuum field.
 
-The functions are also used by ``tests/hard/test_lattice_sensitive.py`` (slow).
+The functions are also used by ``tests/hard/test_lattice_sensitive.py`` (slow); the
+numbers are in ``docs/hard-lattice.md``.
 """
 
 from __future__ import annotations
