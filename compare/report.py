@@ -28,7 +28,17 @@ import numpy as np
 
 from . import figures
 from ._io import versions, write_folder
-from .document import Code, Heading, Image, Items, Table, Text, render_html, render_markdown
+from .document import (
+    Code,
+    Heading,
+    Image,
+    Items,
+    Table,
+    Text,
+    render_html,
+    render_markdown,
+    sensitivity_caveat,
+)
 
 __all__ = ["fields_dataset", "write_report", "write_reproduce_report"]
 
@@ -248,6 +258,7 @@ def _result_blocks(result, images: dict, level: int, prefix: str,
     blocks = _scene_blocks(result, toml_link, level)
     if result.plan is not None:
         blocks += [Heading("Plan", level), Items(tuple(result.plan.describe()))]
+    blocks += sensitivity_caveat(result)
     blocks += _shock_blocks(result.shock, float(result.scene.eps), level)
     blocks += _dsw_blocks(result, level)
     for section, title in (("profiles", "Strain profiles"), ("spacetime", "Space-time")):

@@ -286,3 +286,13 @@ def test_figures_leave_no_pyplot_state(full):
         make(full)
     figures.scene_figures(full)
     assert plt.get_fignums() == before
+
+
+def test_report_carries_the_sensitive_regime_caveat(tmp_path):
+    """fig2b (p = 0.5, d0 = 0.001: contacts open) gets the caveat; fig1c (p = 1.5) not."""
+    from compare.run import run
+
+    for name, expected in (("fig2b", 1), ("fig1c", 0)):
+        run(name).write(tmp_path / name)
+        text = (tmp_path / name / "report.md").read_text()
+        assert text.count("Caveat: sensitive regime") == expected, name
