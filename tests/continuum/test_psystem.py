@@ -184,3 +184,16 @@ def test_psystem_budget_exhausted_raises_incomplete_run():
 def test_psystem_rejects_bad_options(cls, option, value, match):
     with pytest.raises(ValueError, match=match):
         cls(**{option: value})
+
+
+def test_continuum_field_velocity_is_optional_read_only_and_shape_checked():
+    flux = Flux(p=1.5, delta0=0.01)
+    grid = Grid(x_min=-50.0, x_max=50.0, cells=50)
+    field = PSystemFV().run(flux, PULSE, grid, [0.0, 1.0])
+    assert field.velocity.shape == field.strain.shape and not field.velocity.flags.writeable
+    assert "velocity" in field.to_xarray()
+    assert solve(flux, PULSE, grid, [1.0], method="godunov").velocity is None
+    import dataclasses
+
+    with pytest.raises(ValueError, match="`velocity`"):
+        dataclasses.replace(field, velocity=np.zeros((2, 3)))
