@@ -145,7 +145,8 @@ def _names(registry_name):
             raise ValueError(f"a list of names from: {', '.join(allowed)}")
         bad = [x for x in v if x not in allowed]
         if bad:
-            raise ValueError(f"names from: {', '.join(allowed)} (unknown: {', '.join(bad)})")
+            raise ValueError(f"names from: {', '.join(allowed)} (unknown: "
+                             f"{', '.join(map(repr, bad))})")
         return tuple(v)
     return check
 
