@@ -405,6 +405,7 @@ def test_scene_bad_time_spec_is_refused(value):
     ("[solvers]\nlattice = 3\n", r"\[solvers\] lattice = 3 is not allowed; allowed: a table"),
     ('["a\\nb"]\nx = 1\n', r'unknown table \["a\\U0000000ab"\]'),
     ('[material]\n"p\\nq" = 1\n', r'unknown key `"p\\U0000000aq"`'),
+    ('[outputs]\nscores = ["\\u001e"]\n', r"scores = \['\\x1e'\] .*\(unknown: '\\x1e'\)"),
     ("[initial]\ndirection = true\n", r"direction = True is not allowed; allowed: one of 1, -1"),
     ("[initial]\ndirection = 1.0\n", r"direction = 1.0 is not allowed; allowed: one of 1, -1"),
     ("[solvers.muscl]\nlimiter = 3\n", r"\[solvers.muscl\] .*limiter.*3"),
