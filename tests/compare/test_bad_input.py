@@ -449,13 +449,15 @@ def _one_error_line(capsys, code, expected=2):
 
 @settings(FUZZ, max_examples=60)
 @given(st.one_of(scenes_with_one_bad_value().map(lambda c: c[0]),
-                 scenes_with_one_bad_key().map(lambda c: c[0])))
-def test_cli_run_bad_scene_files_exit_2_one_line(tmp_path_factory, capsys, data):
+                 scenes_with_one_bad_key().map(lambda c: c[0])),
+       st.sampled_from([["run"], ["run", "--dry-run"], ["converge"], ["work-precision"]]))
+def test_cli_bad_scene_files_exit_2_one_line(tmp_path_factory, capsys, data, command):
     folder = tmp_path_factory.mktemp("bad")
     path = folder / "scene.toml"
     path.write_text(dumps(data), encoding="utf-8")
-    line = _one_error_line(capsys, main(["run", str(path), "--out", str(folder / "out")]))
-    assert str(path) in line
+    argv = [command[0], str(path), *command[1:], "--out", str(folder / "out")]
+    line = _one_error_line(capsys, main(argv))
+    assert line.startswith(f"hertzshock: error: {path}: "), line
     assert not (folder / "out").exists()
 
 
