@@ -55,7 +55,7 @@ class ForceLaw:
 
     def max_stiffness(self, y: np.ndarray) -> float:
         """Largest finite stiffness over the strains ``y`` (inf where it is unbounded)."""
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             k = self.stiffness(np.asarray(y, dtype=float))
         k = np.where(np.isnan(k), 0.0, k)
         return float(np.max(k)) if k.size else 0.0

@@ -296,6 +296,12 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     step = None
     if isinstance(integ, Composition):
         w = omega_max(chain, state)
+        if not math.isfinite(w):
+            raise ValueError(
+                f"no stable `dt` exists for this state: omega_max = {w} (the stiffness "
+                "F'(y) is unbounded at a strain of the state or its reach, e.g. p < 1 "
+                "with a compression that underflows); allowed: a state whose compressions "
+                "are normal floats, or add precompression `delta0` > 0")
         limit = integ.max_dt(w)
         step = integ.dt if integ.dt is not None else integ.default_dt(w)
         if step > limit:

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lattice import DOP853, Chain, Hertz, IncompleteRunError, simulate
+from lattice import DOP853, Chain, Hertz, IncompleteRunError, State, simulate
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -171,3 +171,17 @@ def test_lattice_hard_energy_of_a_tiny_pulse_is_conserved_on_a_precompressed_cha
     h0 = M._energy(chain, state)
     assert 0 < h0 < 1e-14
     assert np.max(np.abs(run.energy - h0)) / h0 < 1e-8
+
+
+def test_lattice_hard_unbounded_stiffness_is_refused_not_a_crash():
+    """p = 0.01 at d0 = 0 with a compression that underflows (1e-320): F' = p x^(p-1)
+    overflows to inf, so no stable step exists.  The default step was 0 and the step
+    count raised OverflowError; now a ValueError says why and what to change."""
+    chain = Chain(law=Hertz(p=0.01, delta0=0.0), sites=10)
+    y = np.zeros(chain.n_contacts)
+    y[5] = 1e-320
+    state = State.from_strain(chain, y)
+    for name in ("verlet", "auto", "blanes_moan4"):
+        with pytest.raises(ValueError, match=r"no stable `dt` exists for this state: "
+                           r"omega_max = inf .*add precompression `delta0` > 0"):
+            simulate(chain, state, [1.0], name)
