@@ -4,7 +4,8 @@ previous complete output, or nothing, and no temporary file.
 
 Also a static check: every writer call in lattice/, continuum/, compare/ and benchmarks/
 (``write_text``, ``savefig``, ``to_netcdf``, ``np.save*``, ``open(..., "w")`` ...) writes
-to a temporary path from :func:`compare._io.atomic_path`, to a writer's own path
+to a temporary path from :func:`compare._io.atomic_path` (or a local helper of that
+name), to a path the same function then renames into place, to a writer's own path
 argument (the ``f(path)`` writers of :func:`compare._io.write_folder`) or to memory.
 """
 
@@ -287,10 +288,28 @@ WRITERS = {"write_text", "write_bytes", "savefig", "to_netcdf", "to_csv", "to_js
 WRITE_MODES = ("w", "a", "x", "+")
 
 
+def _renamed(name: str, scope: ast.AST) -> bool:
+    """``scope`` renames ``name`` into place: ``os.replace(name, ...)`` or
+    ``name.replace(...)`` / ``name.rename(...)`` (a write-then-rename by hand, for the
+    packages that cannot import compare)."""
+    for node in ast.walk(scope):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and \
+                node.func.attr in ("replace", "rename"):
+            owner = node.func.value
+            if isinstance(owner, ast.Name) and owner.id == name:
+                return True
+            if (isinstance(owner, ast.Name) and owner.id == "os" and node.args
+                    and isinstance(node.args[0], ast.Name) and node.args[0].id == name):
+                return True
+    return False
+
+
 def _bound_safely(name: str, scopes: list[ast.AST]) -> bool:
-    """``name`` comes from ``with atomic_path(...) as name``, is a writer's parameter
-    (``lambda path: ...``, called by write_folder with a temporary path) or is an
-    in-memory buffer."""
+    """``name`` comes from ``with atomic_path(...) as name`` (any helper of that name),
+    is renamed into place in the same function, is a writer's parameter (``lambda path:
+    ...``, called by write_folder with a temporary path) or is an in-memory buffer."""
+    if scopes and _renamed(name, scopes[0]):
+        return True
     for scope in scopes:
         for node in ast.walk(scope):
             if isinstance(node, ast.With):
@@ -378,6 +397,10 @@ def test_the_writer_check_finds_a_plain_write(tmp_path):
               "        fh.write('x')\n"
               "    with atomic_path(out) as tmp:\n"
               "        fig.savefig(tmp)\n"
+              "    part = out + '.part'\n"
+              "    with open(part, 'w') as fh:\n"
+              "        fh.write('x')\n"
+              "    os.replace(part, out)\n"
               "    return lambda path: ds.to_netcdf(path)\n")
     probe.write_text(sample)
     found = _violations(probe)
