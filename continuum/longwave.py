@@ -36,10 +36,12 @@ exactly when ``dx > eps / sqrt(3)``: the grid is their regularization, and finer
 are refused (``ValueError``; use ``form="regularized"``). The regularized form has
 ``omega^2 = c^2 k^2 / (1 + eps^2 k^2 / 12)`` and runs on any grid.
 
-**Discretization.** Point values (``values = "centers"``): ``Y_i`` at the cell centres,
-``W`` on the edges (``W_i`` at ``x_i - dx/2``; the returned ``velocity`` is averaged to
-the centres), ``Y_i' = (W_{i+1} - W_i)/dx``, ``W_i' = (S_i - S_{i-1})/dx``, compact
-second differences; ``sum Y`` and ``sum W`` are conserved to rounding (periodic). The
+**Discretization.** Staggered: ``Y_i`` are cell averages (starting from the profile's
+exact ones, so ``sum Y dx`` is the profile's mass), ``W`` point values on the edges
+(``W_i`` at ``x_i - dx/2``; the returned ``velocity`` is averaged to the centres), and
+``Y_i' = (W_{i+1} - W_i)/dx`` is the exact finite-volume update of a cell average;
+``W_i' = (S_i - S_{i-1})/dx`` with compact second differences inside ``S`` (second
+order). ``sum Y`` and ``sum W`` are conserved to rounding (periodic). The
 regularized form solves its tridiagonal (cyclic for periodic ends) system every
 evaluation. One numba right-hand side through py-pde's ``make_evolution_rate``, with
 py-pde's fixed-step Runge-Kutta (RK4) or Euler; the step is
@@ -281,7 +283,6 @@ class LongWave(Solver):
     name: ClassVar[str] = "longwave_pypde"
     order: ClassVar[float] = 2
     requires: ClassVar[tuple[str, ...]] = ("pde",)
-    values: ClassVar[str] = "centers"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "eps", positive("eps", self.eps))
@@ -306,8 +307,8 @@ class LongWave(Solver):
                              "in powers of d0 + Y) does not take; use form='boussinesq'")
 
     def _initial(self, flux, profile: Profile, grid) -> tuple[np.ndarray, np.ndarray]:
-        x, edges = grid.centers, grid.edges[:-1]
-        y0 = np.asarray(profile(x), dtype=float)
+        edges = grid.edges[:-1]
+        y0 = grid.averages(profile)
         iv = self.initial_velocity
         if isinstance(iv, Profile):
             w0 = np.asarray(iv(edges), dtype=float)
@@ -321,6 +322,7 @@ class LongWave(Solver):
         import pde
         import pde.solvers
 
+        flux = floored_flux(flux, profile, self.theta, self.name)
         if self.form != "regularized" and not grid.dx > self.eps / math.sqrt(3.0):
             raise ValueError(
                 f"{self.name}: form={self.form!r} is ill-posed above the wavenumber "
@@ -328,7 +330,6 @@ class LongWave(Solver):
                 f"is stable only for dx > eps/sqrt(3) = {self.eps / math.sqrt(3.0):.6g}, got "
                 f"`grid` dx = {grid.dx:.6g}; use form='regularized', coarsen the grid or "
                 "lower `eps`")
-        flux = floored_flux(flux, profile, self.theta, self.name)
         y0, w0 = self._initial(flux, profile, grid)
         if not (np.all(np.isfinite(y0)) and np.all(np.isfinite(w0))):
             raise NonFiniteError(f"{self.name}: the initial data are not all finite")

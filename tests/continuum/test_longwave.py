@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from continuum import Custom, Flux, Sech, characteristic_profile, shock_time, solve
+from continuum import Custom, Flux, Sech, shock_time, solve
 from continuum.fv import Grid
 from continuum.longwave import LongWave, compacton, solitary_wave
 from continuum.solve import SOLVERS
@@ -111,22 +111,23 @@ def test_longwave_pulse_at_rest_splits_symmetrically_and_conserves_both_masses()
     mass = y.sum(axis=1) * grid.dx
     assert np.all(np.abs(mass - mass[0]) < 1e-12 * mass[0])
     assert np.all(np.abs(w.sum(axis=1) * grid.dx) < 1e-12 * mass[0])
-    # mirror symmetry of the split (the staggered W is averaged to the centres; Y at
-    # the centres is symmetric up to rounding)
+    # mirror symmetry of the split (Y: cell averages of a symmetric pulse; the
+    # staggered W is averaged to the centres)
     assert np.max(np.abs(y[1] - y[1][::-1])) < 1e-12 * A
     assert y[1].max() < 0.75 * A  # it has split into two smaller halves
-    assert field.meta["values"] == "centers"
+    assert field.meta["values"] == "averages"
+    np.testing.assert_allclose(y[0], grid.averages(prof), rtol=0, atol=1e-17)
 
 
 def test_longwave_small_eps_approaches_the_scalar_law_before_breaking():
     # eps = 0.1 on a pulse of width 1/b = 3.3: the dispersion eps^2 k^2/12 ~ 1e-4;
-    # against characteristics (point values) the error is the central differences'
-    # O(dx^2) plus O(eps^2): measured 2.5e-3 on 960 cells (2.1e-3 with eps = 0.01,
-    # 3.3e-2 with eps = 1, where the dispersion shows)
+    # against characteristics (cell averages) the error is the central differences'
+    # O(dx^2) plus O(eps^2): measured 2.5e-3 on 960 cells (2.2e-3 at eps = 1e-3, where
+    # the scheme alone converges at 1.98, 2.00; 3.3e-2 at eps = 1, where dispersion shows)
     flux, prof = Flux(p=1.5, delta0=0.01), Sech(a=A, b=0.3)
     t = 0.5 * shock_time(flux, prof).time
     grid = Grid(x_min=-100.0, x_max=140.0, cells=960)
-    exact = characteristic_profile(flux, prof, grid.centers, t)
+    exact = solve(flux, prof, grid, [t], method="characteristics").strain[-1]
     field = solve(flux, prof, grid, [t], method="longwave_pypde", eps=0.1,
                   form="regularized") if "longwave_pypde" in SOLVERS else LongWave(
         eps=0.1, form="regularized").run(flux, prof, grid, [t])
