@@ -171,13 +171,15 @@ class Dask:
     """Dask distributed: ``scheduler`` is ``"local"`` (start a LocalCluster of ``workers``
     processes, one thread each) or the address of a running scheduler; its workers must
     have hertzshock installed.  The client writes the records: workers need no shared disk.
+    ``timeout``: how long to try reaching a scheduler address.
     """
 
-    def __init__(self, scheduler: str = "local", workers: int | None = None):
+    def __init__(self, scheduler: str = "local", workers: int | None = None,
+                 timeout: str = "10s"):
         if not isinstance(scheduler, str) or not scheduler:
             raise ValueError(f"`scheduler` must be 'local' or an address like "
                              f"'tcp://host:8786', got {scheduler!r}")
-        self.scheduler = scheduler
+        self.scheduler, self.timeout = scheduler, timeout
         self.workers = workers or len(os.sched_getaffinity(0))
         where = (f"LocalCluster, {self.workers} workers" if scheduler == "local"
                  else scheduler)
@@ -197,7 +199,7 @@ class Dask:
                                                          "dashboard_address": ":0"})
             return Client(cluster), cluster
         try:
-            return Client(self.scheduler, timeout="10s"), None
+            return Client(self.scheduler, timeout=self.timeout), None
         except (OSError, TimeoutError) as exc:
             raise ValueError(f"`--scheduler` {self.scheduler!r}: cannot reach the Dask "
                              f"scheduler ({exc}); start one (`dask scheduler`) or use "

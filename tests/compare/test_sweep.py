@@ -314,3 +314,26 @@ def test_shipped_example_sweep_loads():
     sweep = Sweep.load(root / "docs" / "examples" / "shock_time_p_delta0.toml")
     assert len(sweep.points()) == 20 and sweep.columns == {"material.p": "p",
                                                            "material.delta0": "delta0"}
+
+
+def test_dask_on_a_running_scheduler_address(serial_reference, tmp_path):
+    """``--scheduler tcp://...``: a client on an existing cluster (here one we start)."""
+    import logging
+
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                      silence_logs=logging.ERROR,
+                      scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"}
+                      ) as cluster:
+        res = run_sweep(_sweep(), tmp_path, scheduler=cluster.scheduler_address)
+    assert cluster.scheduler_address in res.executor and res.computed == 6
+    assert _results(res) == serial_reference
+
+
+def test_unreachable_scheduler_is_a_clear_error(tmp_path):
+    from compare.sweeps import Dask
+
+    with pytest.raises(ValueError, match=r"cannot reach the Dask scheduler"):
+        run_sweep(_sweep(), tmp_path, executor=Dask("tcp://127.0.0.1:9", timeout="1s"))
+    assert not list(tmp_path.glob("records/*"))
