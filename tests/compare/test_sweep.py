@@ -337,3 +337,60 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
     with pytest.raises(ValueError, match=r"cannot reach the Dask scheduler"):
         run_sweep(_sweep(), tmp_path, executor=Dask("tcp://127.0.0.1:9", timeout="1s"))
     assert not list(tmp_path.glob("records/*"))
+
+
+# --- random sweep files: a sweep or one line, never a traceback ---------------------------
+
+def test_random_sweep_files_load_or_fail_in_one_line():
+    import tomllib
+
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    value = st.one_of(st.integers(-3, 3), st.floats(allow_nan=True), st.text(max_size=4),
+                      st.booleans(), st.lists(st.floats(-1, 5), max_size=3))
+    good = st.one_of(st.lists(st.floats(0.2, 5), min_size=1, max_size=3),
+                     st.fixed_dictionaries({"linspace": st.tuples(st.floats(0.2, 2),
+                                                                  st.floats(2, 5)).map(list),
+                                            "num": st.integers(1, 3)}))
+    spec = st.one_of(
+        good, good,
+        st.lists(st.one_of(st.floats(0.2, 5), st.integers(-1, 5), st.text(max_size=3)),
+                 max_size=3),
+        st.fixed_dictionaries({"log": st.lists(st.floats(1e-4, 3), max_size=3)},
+                              optional={"num": st.integers(-1, 4), "step": value}),
+        st.dictionaries(st.sampled_from(["linspace", "range", "num", "step"]), value,
+                        max_size=3),
+        value)
+    axis = st.sampled_from(["material.p", "material.delta0", "initial.a", "initial.eps",
+                            "chain.sites", "solvers.lattice.dt", "material.q", "sweep.key",
+                            "nothing", "outputs.resolution"])
+    sweeps = st.fixed_dictionaries(
+        {"axes": st.dictionaries(axis, spec, max_size=3)},
+        optional={"base": st.sampled_from(["fig3a", "fig1a", "nope", 3]),
+                  "mode": st.sampled_from(["grid", "zip", "other"]),
+                  "outputs": st.dictionaries(st.sampled_from(["shock_time", "resolution",
+                                                              "bogus"]), value, max_size=2),
+                  "name": value})
+
+    loaded = []
+
+    @settings(max_examples=150, deadline=None, derandomize=True, database=None,
+              suppress_health_check=[HealthCheck.too_slow])
+    @given(sweeps)
+    def check(data):
+        data.setdefault("base", "fig3a")
+        try:
+            sweep = Sweep.from_dict(data, source="fuzz.toml")
+        except SceneError as exc:
+            msg = str(exc)
+            assert msg.startswith("fuzz.toml") and "\n" not in msg, msg
+            return
+        loaded.append(sweep)
+        for pt in sweep.points():  # a loaded sweep's points are scenes that round-trip
+            text = pt.scene.to_toml()
+            tomllib.loads(text)
+            assert point_key(type(pt.scene).from_toml(text)) == pt.key
+
+    check()
+    assert len(loaded) >= 5  # the strategy reaches valid sweeps, not only refusals
