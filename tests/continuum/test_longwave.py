@@ -87,18 +87,21 @@ def test_longwave_compacton_travels_at_its_exact_speed(form):
     # The discrete model is stable only for dx > eps/sqrt(3) (module docstring): dx = 0.6
     # puts 8 to 9 cells on the hump. Bound: the relative error of the compact second
     # difference on the hump's main harmonic cos(2 k xi), (2 k dx)^2 / 12 (0.040 and
-    # 0.048 here); measured speed errors 0.94% (boussinesq) and 1.1% (nesterenko).
+    # 0.048 here); measured speed errors 1.1% (boussinesq) and 1.0% (nesterenko).
     dx = 0.6
     speed, k, c, field = travel(1.5, form, dx)
+    print(f"{form} compacton speed {c:.8g}, measured {speed:.8g}, relative error "
+          f"{speed / c - 1:.2e}, bound {(2 * k * dx) ** 2 / 12:.3g}")
     assert abs(speed / c - 1.0) < (2 * k * dx) ** 2 / 12, (speed, c)
     assert field.strain.max() <= 1.05 * A  # it stays one hump of its own height
 
 
 def test_longwave_regularized_solitary_wave_speed_converges_at_second_order():
-    # measured relative speed errors 2.0e-3 (dx = 0.2), 5.2e-4 (dx = 0.1): order 1.95
+    # measured relative speed errors 2.3e-3 (dx = 0.2), 5.9e-4 (dx = 0.1): order 1.96
     errs = [abs(travel(1.5, "regularized", dx)[0] / solitary_wave(1.5, A)[1] - 1.0)
             for dx in (0.2, 0.1)]
     order = math.log2(errs[0] / errs[1])
+    print(f"regularized solitary wave speed errors {errs}, observed order {order:.3f}")
     assert abs(order - LongWave.order) < 0.3, (errs, order)
 
 
@@ -132,6 +135,7 @@ def test_longwave_small_eps_approaches_the_scalar_law_before_breaking():
                   form="regularized") if "longwave_pypde" in SOLVERS else LongWave(
         eps=0.1, form="regularized").run(flux, prof, grid, [t])
     err = np.abs(field.strain[-1] - exact).sum() * grid.dx / prof.mass()
+    print(f"longwave eps = 0.1 against characteristics: L1 {err:.3e}")
     assert err < 4e-3, err
 
 

@@ -41,6 +41,7 @@ def test_psystem_pulse_at_rest_splits_dalembert_at_the_declared_order(cls):
     errs = dalembert_errors(cls, [240, 480, 960] if cls is PSystemClawpack else
                             [480, 960, 1920])
     orders = np.log2(errs[:-1] / errs[1:])
+    print(f"{cls.name} d'Alembert L1 {errs} observed orders {orders}")
     assert abs(orders[-1] - cls.order) < 0.2, (errs, orders)
     assert np.all(orders > cls.order - 0.3), (errs, orders)
 
@@ -76,6 +77,8 @@ def test_psystem_shock_moves_at_the_rankine_hugoniot_speed(cls, d0):
         i = np.flatnonzero((y[:-1] >= a / 2) & (y[1:] < a / 2))[-1]
         pos.append(grid.centers[i] + (y[i] - a / 2) / (y[i] - y[i + 1]) * grid.dx)
     speed = np.polyfit(times, pos, 1)[0]
+    print(f"{cls.name} d0={d0} RH speed {s:.10g}, measured {speed:.10g}, "
+          f"relative error {speed / s - 1:.2e}")
     # a steady discrete shock profile moves at s; its crossing wobbles within a cell:
     # bound one cell over the span of the fit (measured: |error| / s <= 7e-5)
     assert abs(speed - s) < grid.dx / (times[-1] - times[0]), (speed, s)
@@ -100,6 +103,7 @@ def test_psystem_methods_agree_with_each_other_and_with_characteristics():
         diffs.append(rel_l1(out["psystem_fv"].strain[-1], out["psystem_clawpack"].strain[-1],
                             grid.dx, PULSE.mass()))
     # measured (480, 960): fv 2.2e-2, 6.7e-3; clawpack 2.9e-3, 7.7e-4; diff 2.3e-2, 6.8e-3
+    print(f"simple wave L1 {errs}, fv - clawpack {diffs}")
     for name, e in errs.items():
         assert math.log2(e[0] / e[1]) > 1.7, (name, e)
     assert math.log2(diffs[0] / diffs[1]) > 1.6, diffs
