@@ -35,7 +35,8 @@ fix). **Impedance floor**: at ``delta0 + Y = 0`` with ``p > 1`` (the sonic vacuu
 ``sigma' = 0`` and the splitting divides by ``c = 0``; the speeds use
 ``max(sigma', floor * sigma'(a))`` (``a`` the data's amplitude), which keeps ``c > 0``.
 The floor enters only the numerical splitting (not the stress), and the solution
-converges as ``floor -> 0`` (default 1e-12). For ``p < 1`` at ``delta0 = 0`` the speed
+converges as ``floor -> 0`` (default 1e-12); ``floor = 0`` is allowed (``[sigma]/c`` is
+then taken as its limit 0 where ``c = 0``). For ``p < 1`` at ``delta0 = 0`` the speed
 is infinite instead, and ``theta`` caps it as every method does
 (:func:`~continuum.solver.floored_flux`; the stress of the capped flux has
 ``sigma' = f'^2``).
@@ -188,7 +189,9 @@ def fwave_stage(y, w, prev_y, prev_w, yl, yr, wl, wr, sl, sr, dl, dr, floor, lam
         if c2 < floor:
             c2 = floor
         c = np.sqrt(c2)
-        beta = 0.5 * (-(wr[j] - wl[j]) - (sr[j] - sl[j]) / c)
+        # [s] / c -> c [y] -> 0 as c -> 0 (floor = 0 at the vacuum: [s] = 0 there)
+        q = (sr[j] - sl[j]) / c if c > 0.0 else 0.0
+        beta = 0.5 * (-(wr[j] - wl[j]) - q)
         fy = -wl[j] + beta
         fw = -sl[j] + beta * c
         if j > 0:
@@ -342,7 +345,7 @@ class PSystemFV(_PSystem):
                             f"{float(times[-1]):.10g} after max_steps = {budget} steps; "
                             "raise `max_steps` or coarsen the grid")
                     speed = self._speed(flux, stress, lo, hi)
-                    dt = self.cfl * dx / speed
+                    dt = self.cfl * dx / speed if speed > 0.0 else target - t
                     if t + dt >= target:
                         dt, t_new = target - t, float(target)
                     else:
@@ -395,8 +398,9 @@ def riemann_solver(stress: Stress):
         c2 = np.maximum(np.clip(c2, np.minimum(dl, dr), np.maximum(dl, dr)), stress.floor)
         c = np.sqrt(c2)
         dw = wr - wl
-        b1 = 0.5 * (-dw - ds / c)
-        b2 = 0.5 * (-dw + ds / c)
+        q = np.where(c > 0.0, ds / np.where(c > 0.0, c, 1.0), 0.0)  # -> 0 as c -> 0
+        b1 = 0.5 * (-dw - q)
+        b2 = 0.5 * (-dw + q)
         m = yl.size
         fwaves = np.empty((2, 2, m))
         fwaves[0, 0], fwaves[1, 0] = b1, b1 * c
@@ -469,7 +473,7 @@ class PSystemClawpack(_PSystem):
         speed = self._speed(flux, stress, float(y0.min()), float(y0.max()))
         budget = (int(10 * times[-1] * speed / (self.cfl * grid.dx)) + 1000
                   if self.max_steps is None else int(self.max_steps))
-        solver.dt_initial = self.cfl * grid.dx / speed
+        solver.dt_initial = self.cfl * grid.dx / max(speed, 1e-300)
         solver.dt_max = max(float(times[-1]), 1.0)
         ys, ws, clock = [], [], 0.0
         for t in times:

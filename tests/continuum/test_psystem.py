@@ -201,3 +201,14 @@ def test_continuum_field_velocity_is_optional_read_only_and_shape_checked():
 
     with pytest.raises(ValueError, match="`velocity`"):
         dataclasses.replace(field, velocity=np.zeros((2, 3)))
+
+
+def test_psystem_impedance_floor_vanishes():
+    # d0 = 0, p = 1.5: the tails are at the vacuum, sigma' -> 0; the floor only enters
+    # the splitting and its effect disappears as floor -> 0 (floor = 0 is its limit).
+    # Measured against floor = 0: 1.1e-5 (0.1), 5.8e-9 (0.01), 0 (1e-4 and below)
+    flux, grid = Flux(p=1.5, delta0=0.0), Grid(x_min=-60.0, x_max=60.0, cells=240)
+    run = [PSystemFV(floor=f, initial_velocity="zero").run(flux, PULSE, grid, [100.0])
+           .strain[-1] for f in (0.0, 1e-1, 1e-2, 1e-12)]
+    d = [rel_l1(u, run[0], grid.dx, PULSE.mass()) for u in run[1:]]
+    assert d[0] > d[1] > d[2] and d[1] < 1e-7, d
