@@ -66,7 +66,7 @@ def characteristic_profile(
     -------
     ndarray, shape of ``x``
         ``Y(x, t)``. Each foot satisfies the implicit equation to
-        ``|dX0| <= 1e-13 max(|X|, width)``, i.e. ``1e-12`` relative or better.
+        ``|dX0| <= 1e-13 max(|X|, |X0|, width)``, i.e. ``1e-12`` relative or better.
 
     Raises
     ------
@@ -112,16 +112,18 @@ def characteristic_profile(
         return x0 + t * speed.df(y), 1.0 + t * ds
 
     guess = flat - t * speed.df(profile(flat))
+    # positions are resolved relative to the largest term of X0 + T f' (a foot far
+    # behind its point, X0 ~ -1e9 for X ~ 0, carries an ulp of 2e-7)
+    scale = np.maximum(np.maximum(np.abs(flat), np.abs(guess)), profile.width)
     feet = solve_increasing(
         fun,
         flat,
         flat - t * s_hi,
         flat - t * s_lo,
         guess,
-        xtol=XTOL * np.maximum(np.abs(flat), profile.width),
+        xtol=XTOL * scale,
     )
     residual, _ = fun(feet, None)
-    scale = np.maximum(np.abs(flat), profile.width)
     if np.any(np.abs(residual - flat) > 1e-9 * scale):
         raise ContinuumError(
             "characteristics: the speed bracket from `profile.bounds` "
