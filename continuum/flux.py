@@ -114,7 +114,7 @@ class Flux:
             return np.zeros_like(y)
         raw = self.delta0 + y
         k = self.direction * math.sqrt(self.p) * 0.5 * (self.p - 1.0)
-        with np.errstate(divide="ignore"):
+        with np.errstate(divide="ignore", over="ignore"):  # -> inf at a subnormal base
             out = k * np.power(np.maximum(raw, 0.0), 0.5 * (self.p - 3.0))
         return np.where(raw < 0.0, 0.0, out)
 
