@@ -212,3 +212,19 @@ def test_psystem_impedance_floor_vanishes():
            .strain[-1] for f in (0.0, 1e-1, 1e-2, 1e-12)]
     d = [rel_l1(u, run[0], grid.dx, PULSE.mass()) for u in run[1:]]
     assert d[0] > d[1] > d[2] and d[1] < 1e-7, d
+
+
+@pytest.mark.parametrize(("p", "d0"), [(1.5, 0.01), (1.5, 0.0), (0.5, 0.01), (1.0, 0.0),
+                                       (3.0, 0.0)])
+def test_psystem_stress_fast_path_equals_its_definition(p, d0):
+    from continuum.psystem import Stress
+
+    stress = Stress(flux=Flux(p=p, delta0=d0), floor=0.0)
+    y = np.concatenate([np.linspace(0.0, 0.01, 101), [-d0, -d0 - 1e-3]])
+    s, d = stress.both(y)
+    with np.errstate(divide="ignore"):
+        s_ref, d_ref = stress.sigma(y), stress.dsigma(y)
+    np.testing.assert_array_equal(s, s_ref)
+    np.testing.assert_array_equal(np.isinf(d), np.isinf(d_ref))
+    fin = np.isfinite(d_ref)
+    np.testing.assert_allclose(d[fin], d_ref[fin], rtol=4e-15, atol=0.0)
