@@ -158,3 +158,31 @@ def test_longwave_rejects_bad_options(option, value, match):
 def test_longwave_nesterenko_with_theta_is_refused():
     with pytest.raises(ValueError, match="`theta`"):
         LongWave(form="nesterenko", theta=0.1)
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+def test_longwave_tridiagonal_solve_of_the_regularized_form(periodic):
+    from continuum.longwave import _solve_tridiagonal
+
+    n, a = 50, 3.7
+    m = np.diag(np.full(n, 1 + 2 * a)) - a * (np.eye(n, k=1) + np.eye(n, k=-1))
+    if periodic:
+        m[0, -1] = m[-1, 0] = -a
+    else:  # mirror ghosts x_{-1} = x_0, x_n = x_{n-1}
+        m[0, 0] = m[-1, -1] = 1 + a
+    rhs = np.random.default_rng(3).standard_normal(n)
+    x = _solve_tridiagonal(a, rhs, periodic)
+    np.testing.assert_allclose(m @ x, rhs, rtol=0, atol=1e-13 * np.abs(rhs).max())
+
+
+def test_longwave_outflow_ends_do_not_disturb_the_interior():
+    # a right-moving pulse in the middle of the domain: with outflow ends as with
+    # periodic ones until its tails (1e-13 of a) reach them; the regularized form's
+    # inverse couples all cells, but with weights exp(-sqrt(12) distance / eps)
+    flux, prof = Flux(p=1.5, delta0=0.01), Sech(a=A, b=0.3)
+    grid = Grid(x_min=-100.0, x_max=100.0, cells=400)
+    out = [LongWave(form="regularized", boundary=b).run(flux, prof, grid, [20.0])
+           for b in ("periodic", "outflow")]
+    diff = np.abs(out[0].strain - out[1].strain).max()
+    assert diff < 1e-10 * A, diff
+    assert np.abs(out[1].strain[-1]).max() > 0.9 * A
