@@ -41,6 +41,11 @@ _WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
                "MKL_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1", "TQDM_DISABLE": "1"}
 
 
+#: A LocalCluster's workers run long numerical tasks: the statistical profiler (a stack
+#: sample every 10 ms) and the 20 ms event-loop tick cost them 30 % of their time on
+#: these machines, measured (compare.sweeps.bench); the workers inherit the settings.
+_LOCAL_DASK_CONFIG = {"distributed.worker.profile.enabled": False,
+                      "distributed.admin.tick.interval": "1s"}
 #: Imported once in the fork server, so every worker starts with them loaded.
 _PRELOAD = ["compare.sweeps.compute", "compare.run", "compare.scene", "lattice", "continuum"]
 
@@ -190,7 +195,9 @@ class Dask:
         from distributed import Client, LocalCluster
 
         if self.scheduler == "local":
-            with _Env(_WORKER_ENV):
+            import dask
+
+            with _Env(_WORKER_ENV), dask.config.set(_LOCAL_DASK_CONFIG):
                 # no dashboard, and its HTTP server on a free port, not on 8787:
                 # concurrent clusters (parallel test runs) must not collide
                 cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
