@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import time as _time
 from dataclasses import dataclass, field
@@ -444,6 +445,14 @@ def table(records: list[Record]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _write(path: str, text: str) -> None:
+    """Write ``text`` to ``path`` all or nothing (a temporary file renamed into place)."""
+    tmp = f"{path}.tmp"
+    with open(tmp, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
 def main(argv=None) -> int:
     """``python -m continuum.hard [--fast] [--methods ...] [--out FILE]``."""
     ap = argparse.ArgumentParser(prog="python -m continuum.hard", description=__doc__)
@@ -476,13 +485,12 @@ def main(argv=None) -> int:
     if args.records:
         import json
 
-        with open(args.records, "w") as fh:
-            for r in records:
-                d = {k: v for k, v in vars(r).items() if k != "case"}
-                fh.write(json.dumps({"case": vars(r.case), **d}, default=str) + "\n")
+        _write(args.records, "".join(
+            json.dumps({"case": vars(r.case), **{k: v for k, v in vars(r).items()
+                                                 if k != "case"}}, default=str) + "\n"
+            for r in records))
     if args.out:
-        with open(args.out, "w") as fh:
-            fh.write(text)
+        _write(args.out, text)
     else:
         print(text)
     return 1 if any(violations(r) for r in records) else 0
