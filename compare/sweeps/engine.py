@@ -183,6 +183,25 @@ def _record(point, payload) -> dict:
             **payload}
 
 
+def _cost(point) -> float:
+    """A rough guess of a point's run time, only to order the work (longest first):
+    beads x lattice steps, the steps set by the fastest frequency (a step of about
+    0.5 / omega_max) or by the record interval when that is finer.  0 when the point
+    cannot be planned (it will fail, and say why, when it runs)."""
+    from ..plan import plan
+
+    try:
+        pl = plan(point.scene)
+    except Exception:  # noqa: BLE001 - the point's own run reports the error
+        return 0.0
+    if not pl.lattice:
+        return 0.0
+    s = point.scene
+    omega = 2.0 * (s.p * (s.delta0 + s.initial["a"]) ** (s.p - 1)) ** 0.5
+    per_time = max(2.0 * omega, 1.0 / pl.record if pl.record else 0.0)
+    return float(pl.sites * pl.lattice_end * per_time)
+
+
 def _usable(rec, retry_failed) -> bool:
     if rec["status"] == "ok":
         return True
@@ -248,6 +267,7 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
                disable=not progress, file=sys.stderr, dynamic_ncols=True)
     computed = 0
     interrupted = False
+    todo.sort(key=_cost, reverse=True)  # longest first: the last points end together
     jobs = executor.run([Task(pt.key, pt.scene.to_toml(), pt.scene.name) for pt in todo])
     try:
         for key, payload in jobs:
