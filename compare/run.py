@@ -81,7 +81,7 @@ def _shock_times(scene, pl, run, detectors) -> ShockTimes:
 
 
 def _continuum(scene, pl, run, timings) -> dict:
-    from continuum import solve
+    from continuum import SOLVERS, solve
 
     if not pl.continuum:
         return {}
@@ -92,8 +92,11 @@ def _continuum(scene, pl, run, timings) -> dict:
         per_site = opts.pop("cells_per_site")
         if method in EXACT:
             opts.setdefault("sample", "centers")
-            if scene.outputs["theta"] and scene.delta0 == 0 and scene.p < 1:
-                opts.setdefault("theta", scene.outputs["theta"])
+        # the infinite speed at Y = 0 (p < 1, d0 = 0): every method that takes the
+        # floor gets the scene's theta (without it they refuse, UnboundedSpeedError)
+        if (scene.outputs["theta"] and scene.delta0 == 0 and scene.p < 1
+                and "theta" in {f.name for f in dataclasses.fields(SOLVERS[method])}):
+            opts.setdefault("theta", scene.outputs["theta"])
         grid = grid_for(per_site or (1 if method in EXACT else 4))
         start = _time.perf_counter()
         fields[method] = solve(flux, profile, grid, list(times), method=method, **opts)

@@ -51,3 +51,30 @@ def test_lattice_only_up_to_the_last_time_needed():
     assert pl.lattice_end == 10.0 and not pl.prediction and pl.runs == ["lattice"]
     result = run(s)
     assert list(result.lattice.t) == [5.0, 10.0] and result.shock is None
+
+
+def test_theta_reaches_every_method_at_infinite_speed():
+    """p < 1 at d0 = 0: the scene's theta floors the flux of the finite volumes too
+    (without it they refuse with UnboundedSpeedError, docs/continuum.md)."""
+    import numpy as np
+
+    from compare.run import run
+
+    text = """
+[material]
+p = 0.5
+delta0 = 0.0
+[chain]
+sites = 200
+[solvers.lattice]
+[solvers.wave_propagation]
+[solvers.lax_oleinik]
+[outputs]
+profile_times = [0.0, 2.0]
+theta = 0.1
+"""
+    res = run(Scene.from_toml(text, source="theta.toml"))
+    for method in ("wave_propagation", "lax_oleinik"):
+        field = res.continuum[method]
+        assert field.meta["options"]["theta"] == 0.1
+        assert np.isfinite(field.strain).all()
