@@ -1,14 +1,15 @@
 #!/usr/bin/env python
 """All of hertzshock's performance targets in one run, compared with a committed baseline.
 
-``python benchmarks/run.py [--quick] [--update-baseline] [--out FILE]`` runs the three
-bench modules (``lattice.bench``, ``continuum.bench``, ``continuum.fv.bench``) in this one
-process, reduces their JSON records to named *ratios* (dimensionless numbers measured side
-by side in this run, never a lone absolute time; the continuum kernels' times appear only
-divided by their fixed targets), checks each against its target and against
-``benchmarks/baseline.json``, prints a table and writes JSON (``out/bench.json``, with each
-module's raw records beside it as ``bench-lattice.jsonl``, ``bench-continuum.jsonl``,
-``bench-fv.jsonl``).
+``python benchmarks/run.py [--quick] [--update-baseline] [--out FILE]`` runs the four
+bench modules (``lattice.bench``, ``continuum.bench``, ``continuum.fv.bench``,
+``compare.sweeps.bench``) in this one process, reduces their JSON records to named
+*ratios* (dimensionless numbers measured side by side in this run, never a lone absolute
+time; the continuum kernels' times appear only divided by their fixed targets), checks
+each against its target and against ``benchmarks/baseline.json``, prints a table and
+writes JSON (``out/bench.json``, with each module's raw records beside it as
+``bench-lattice.jsonl``, ``bench-continuum.jsonl``, ``bench-fv.jsonl``,
+``bench-sweep.jsonl``).
 
 A ratio *regresses* when it moves in its bad direction by more than its tolerance
 relative to the baseline value (:data:`TOLERANCE`, 25 %, or its family's: 15 % to 60 %,
@@ -41,6 +42,7 @@ MODULES = (
     ("lattice", "lattice.bench", ["--json"]),
     ("continuum", "continuum.bench", []),
     ("fv", "continuum.fv.bench", []),
+    ("sweep", "compare.sweeps.bench", []),
 )
 
 
@@ -236,10 +238,38 @@ def _fv_ratios(records: Iterable[dict]) -> list[Ratio]:
     return out
 
 
+#: the sweep executors (issue 7): medians of whole sweeps, each from an empty folder;
+#: both ratios divide two sweeps run back to back, so load drift between them shows up
+SWEEP_TOLERANCE = 0.25
+#: pool2_vs_pool1_over_capacity reads the 1.7x target against what two processes can get
+#: done together on the machine (``capacity``, 2 on two free cores): 1.7 / 2 = 0.85
+SWEEP_TARGETS = {"pool2_vs_pool1": Target(low=1.7),
+                 "pool2_vs_pool1_over_capacity": Target(low=0.85),
+                 "dask_over_pool": Target(high=1.15)}
+
+
+def _sweep_ratios(records: Iterable[dict]) -> list[Ratio]:
+    """Two pool workers against one, and Dask's LocalCluster against the pool."""
+    out = []
+    for r in records:
+        if r["bench"] != "sweep.executors":
+            continue
+        note = (f"{r['points']} points, median of {r['repeats']}; machine capacity "
+                f"{_num(r.get('capacity')):.2f} of 2")
+        for key, target in SWEEP_TARGETS.items():
+            out.append(Ratio(name=f"sweep.{key}", value=_num(r.get(key)), target=target,
+                             tolerance=SWEEP_TOLERANCE, note=note))
+        out.append(Ratio(name="sweep.capacity", value=_num(r.get("capacity")),
+                         better="higher", tolerance=SWEEP_TOLERANCE,
+                         note="processes' worth of CPU work two processes do together"))
+    return out
+
+
 REDUCERS: dict[str, Callable[[list[dict]], list[Ratio]]] = {
     "lattice": _lattice_ratios,
     "continuum": _continuum_ratios,
     "fv": _fv_ratios,
+    "sweep": _sweep_ratios,
 }
 
 

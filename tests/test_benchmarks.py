@@ -68,7 +68,12 @@ def synthetic_records(scale=1.0):
            "steps": 10, "seconds": 1.0, "cell_updates_per_s": 1e7}]
     fv += [{"bench": "fv.equal_error_ratio", "ratio": name, "speedup": scale * target,
             "target": target, "ok": True, "note": ""} for name, target in FV_RATIOS.items()]
-    return {"lattice": lattice, "continuum": continuum, "fv": fv}
+    sweep = [{"bench": "sweep.executors", "points": 20, "repeats": 2,
+              "median_seconds": {"pool1": 20.0, "pool2": 20.0 / (1.7 * scale),
+                                 "dask2": 20.0 / (1.7 * scale) * 1.15 * scale},
+              "pool2_vs_pool1": 1.7 * scale, "capacity": 2.0,
+              "pool2_vs_pool1_over_capacity": 0.85 * scale, "dask_over_pool": 1.15 * scale}]
+    return {"lattice": lattice, "continuum": continuum, "fv": fv, "sweep": sweep}
 
 
 def by_name(ratios):
@@ -83,7 +88,9 @@ def test_reduce_names_the_issues_ratios():
                  "fv.wave_propagation_vs_clawpack_fortran.p3",
                  "fv.wave_propagation_vs_clawpack_python.p1.5",
                  "fv.muscl_vs_clawpack_python.p1.5",
-                 "continuum.shock_time_ms_over_target"]:
+                 "continuum.shock_time_ms_over_target",
+                 "sweep.pool2_vs_pool1", "sweep.pool2_vs_pool1_over_capacity",
+                 "sweep.dask_over_pool", "sweep.capacity"]:
         assert name in ratios
     assert len(ratios) == len(run.reduce_records(synthetic_records()))  # names unique
 
@@ -99,6 +106,10 @@ def test_reduce_values_and_targets():
     shock = ratios["continuum.shock_time_ms_over_target"]
     assert shock.value == pytest.approx(0.5) and shock.better == "lower"
     assert ratios["fv.wave_propagation_vs_clawpack_fortran.p3"].value == pytest.approx(0.5)
+    pool = ratios["sweep.pool2_vs_pool1"]
+    assert pool.value == pytest.approx(0.85) and not pool.target.met(pool.value)
+    dask = ratios["sweep.dask_over_pool"]
+    assert dask.better == "lower" and dask.target.met(dask.value)  # 0.575 <= 1.15
 
 
 def test_reduce_fv_not_reached_is_nan_and_missed():
