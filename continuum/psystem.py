@@ -296,9 +296,12 @@ class PSystemFV(_PSystem):
     Limited linear reconstruction of ``Y`` and ``W`` (componentwise, a limiter of
     :data:`~continuum.fv.limiters.LIMITERS`), the f-wave flux of the module docstring
     at every interface (compiled, :func:`fwave_stage`), an SSP Runge-Kutta stepper,
-    ``dt = cfl dx / max c`` over the current range of ``Y`` (``c = phi`` monotone).
-    Conservative in ``Y`` and ``W``; second order on smooth data (the limiter clips at
-    extrema).
+    ``dt = cfl dx / max c`` with ``c = sqrt(sigma')`` at the reconstructed interface
+    states (not over the range of ``Y``: once a gap opens, ``delta0 + Y < 0``, the
+    speed is not monotone in the range, and for ``p < 1`` it peaks just above the gap);
+    a later stage whose speeds exceed the limiter's Courant bound rejects the step,
+    which is retaken with the larger speed. Conservative in ``Y`` and ``W``; second
+    order on smooth data (the limiter clips at extrema).
 
     Parameters
     ----------
@@ -344,6 +347,7 @@ class PSystemFV(_PSystem):
         flux, stress, y, w = self._prepare(flux, profile, grid)
         slope = LIMITERS[self.limiter].slope
         weights = TIME_STEPPERS[self.time_stepping].weights
+        limit = 1.0 / (1.0 + 0.5 * LIMITERS[self.limiter].bound)
         n, g, dx = grid.cells, 2, grid.dx
         budget = MAX_STEPS if self.max_steps is None else self.max_steps
         ey, ew = np.empty(n + 2 * g), np.empty(n + 2 * g)
@@ -362,29 +366,47 @@ class PSystemFV(_PSystem):
                             f"{self.name}: stopped at T = {t:.10g} < requested T = "
                             f"{float(times[-1]):.10g} after max_steps = {budget} steps; "
                             "raise `max_steps` or coarsen the grid")
-                    speed = self._speed(flux, stress, lo, hi)
-                    dt = self.cfl * dx / speed if speed > 0.0 else target - t
-                    if t + dt >= target:
-                        dt, t_new = target - t, float(target)
-                    else:
-                        t_new = t + dt
-                    lam = dt / dx
+                    py[:], pw[:] = y, w
+                    hint, done = 0.0, False
+                    while not done:  # a rejected step is retaken with the larger speed
+                        done = True
+                        for stage, wt in enumerate(weights):
+                            _fill(ey, y, g, self.boundary, False)
+                            _fill(ew, w, g, self.boundary, True)
+                            K.muscl_states(slope, ey, qy)
+                            K.muscl_states(slope, ew, qw)
+                            s, d = stress.both(qy)
+                            # the speeds the fluxes use: sigma' at the interface states
+                            # (not the range of Y: p < 1 has its largest speed just
+                            # above a gap, delta0 + Y = 0+, inside the range)
+                            smax = math.sqrt(max(float(d.max()), stress.floor))
+                            if stage == 0:
+                                speed = max(smax, hint)
+                                if not math.isfinite(speed):
+                                    raise CFLError(
+                                        f"{self.name}: a state reached delta0 + Y = 0 at "
+                                        f"T = {t:.10g}, where the speed of p = {stress.p!r} "
+                                        "< 1 is infinite; pass `theta` or use a larger "
+                                        "delta0")
+                                dt = self.cfl * dx / speed if speed > 0.0 else target - t
+                                if t + dt >= target:
+                                    dt, t_new = target - t, float(target)
+                                else:
+                                    t_new = t + dt
+                                lam = dt / dx
+                            elif lam * smax > limit:
+                                y[:], w[:] = py, pw
+                                hint, done = smax, False
+                                break
+                            lo, hi, bad = fwave_stage(y, w, py, pw, qy[0], qy[1], qw[0],
+                                                      qw[1], s[0], s[1], d[0], d[1],
+                                                      stress.floor, lam, wt)
+                            if bad:
+                                raise NonFiniteError(
+                                    f"{self.name}: {bad} non-finite cells at T = "
+                                    f"{t_new:.10g} (step {steps + 1}); lower `cfl` or refine "
+                                    "the grid")
                     max_cfl = max(max_cfl, lam * speed)
-                    if len(weights) > 1:
-                        py[:], pw[:] = y, w
-                    for wt in weights:
-                        _fill(ey, y, g, self.boundary, False)
-                        _fill(ew, w, g, self.boundary, True)
-                        K.muscl_states(slope, ey, qy)
-                        K.muscl_states(slope, ew, qw)
-                        s, d = stress.both(qy)
-                        lo, hi, bad = fwave_stage(y, w, py, pw, qy[0], qy[1], qw[0], qw[1],
-                                                  s[0], s[1], d[0], d[1], stress.floor,
-                                                  lam, wt)
-                        if bad:
-                            raise NonFiniteError(
-                                f"{self.name}: {bad} non-finite cells at T = {t_new:.10g} "
-                                f"(step {steps + 1}); lower `cfl` or refine the grid")
                     steps += 1
                     t = t_new
                 out_y[k], out_w[k] = y, w

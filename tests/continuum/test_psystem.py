@@ -228,3 +228,18 @@ def test_psystem_stress_fast_path_equals_its_definition(p, d0):
     np.testing.assert_array_equal(np.isinf(d), np.isinf(d_ref))
     fin = np.isfinite(d_ref)
     np.testing.assert_allclose(d[fin], d_ref[fin], rtol=4e-15, atol=0.0)
+
+
+def test_psystem_fv_time_step_follows_the_interface_speeds_past_a_gap():
+    # p = 0.2 over d0 = 1e-3, an order-one pulse: the p-system opens a gap
+    # (d0 + Y < 0, where sigma' = 0) next to states of speed ~ (d0 + Y)^(-0.4); a time
+    # step from the range of Y misses them (measured before the fix: TV x 296, 76 steps;
+    # after: x 0.70, 416 steps)
+    flux = Flux(p=0.2, delta0=1e-3)
+    prof = Sech(a=1.0, b=0.3)
+    grid = Grid(x_min=-66.7, x_max=90.0, cells=128)
+    field = PSystemFV(boundary="periodic").run(flux, prof, grid, [27.2])
+    tv = lambda u: np.abs(np.diff(np.append(u, u[0]))).sum()  # noqa: E731
+    y0 = grid.averages(prof)
+    assert tv(field.strain[-1]) < 1.1 * tv(y0), (tv(field.strain[-1]), tv(y0))
+    assert field.stats.max_cfl <= 0.5 + 1e-12
