@@ -94,9 +94,12 @@ def _continuum(scene, pl, run, timings) -> dict:
             opts.setdefault("sample", "centers")
         # the infinite speed at Y = 0 (p < 1, d0 = 0): every method that takes the
         # floor gets the scene's theta (without it they refuse, UnboundedSpeedError)
+        takes = {f.name for f in dataclasses.fields(SOLVERS[method])}
         if (scene.outputs["theta"] and scene.delta0 == 0 and scene.p < 1
-                and "theta" in {f.name for f in dataclasses.fields(SOLVERS[method])}):
+                and "theta" in takes):
             opts.setdefault("theta", scene.outputs["theta"])
+        if "eps" in takes:  # a dispersive model's length scale is the scene's eps
+            opts.setdefault("eps", scene.eps)
         grid = grid_for(per_site or (1 if method in EXACT else 4))
         start = _time.perf_counter()
         fields[method] = solve(flux, profile, grid, list(times), method=method, **opts)
