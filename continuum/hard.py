@@ -55,10 +55,12 @@ B = 0.3
 CELLS = 128
 #: Step budgets of the matrix: a case needing more is refused with IncompleteRunError
 #: (PyClaw's Python Riemann solver costs ~0.3 ms a step, ours ~5 us).
-BUDGET = {"clawpack": 3_000, "sharpclaw": 1_500, "pypde": 200_000}
+BUDGET = {"clawpack": 3_000, "sharpclaw": 1_500, "pypde": 200_000, "psystem_clawpack": 3_000,
+          "longwave_pypde": 200_000}
 BUDGET_OWN = 20_000
 EPS = np.finfo(float).eps
-FV = ("godunov", "muscl", "wave_propagation", "clawpack", "sharpclaw", "pypde")
+FV = ("godunov", "muscl", "wave_propagation", "clawpack", "sharpclaw", "pypde",
+      "psystem_fv", "psystem_clawpack", "longwave_pypde")
 EXACT = ("characteristics", "lax_oleinik")
 #: Methods that promise total variation non-increasing and the range of the data kept
 #: (monotone / TVD at their CFL bound; the exact entropy solution).
@@ -140,6 +142,9 @@ def expected_outcome(case: Case) -> tuple[bool, tuple[type[BaseException], ...]]
         return True, (ValueError,)  # no classical characteristic solution of a step
     if case.method == "characteristics" and case.horizon == "10Ts":
         return True, (errors.BreakingError,)
+    if case.method == "longwave_pypde" and case.profile != "sech":
+        # the Riemann grid (dx = 40/128) is finer than eps/sqrt(3): ill-posed, refused
+        return True, (ValueError,)
     if case.method in CONTACT_OR_ERROR:  # not TVD: an undershoot below -delta0 is typed
         return False, (errors.IncompleteRunError, errors.ContactLossError)
     if case.method in FV:  # a step budget can run out on near-linear, long-lived pulses
@@ -311,7 +316,9 @@ def _subset(case: Case) -> bool:
     skips the 1e-8 pulses over a precompression, which need ~N d0 / (a |p - 1|) steps
     and are refused by every budget (the finite volumes of ``continuum.fv`` show it).
     """
-    if case.method in ("clawpack", "sharpclaw"):  # Python Riemann solver: 0.3-4 ms a step
+    if case.method == "longwave_pypde":  # compiles as pypde; its Riemann cases refuse at once
+        return case.profile != "sech" or case.amplitude == 1e-3
+    if case.method in ("clawpack", "sharpclaw", "psystem_clawpack"):  # Python Riemann solver
         return not (case.profile == "sech" and case.amplitude == 1e-8 and case.delta0 > 0)
     if case.method != "pypde":
         return True

@@ -17,8 +17,10 @@ from .field import ContinuumField
 from .flux import CappedFlux, Flux
 from .fv.grid import Grid
 from .fv.schemes import Godunov, Muscl, WavePropagation
+from .longwave import LongWave
 from .mol import PyPDE
 from .profiles import Profile
+from .psystem import PSystemClawpack, PSystemFV
 from .solver import Solver
 
 __all__ = ["SOLVERS", "get_solver", "solve"]
@@ -27,7 +29,7 @@ __all__ = ["SOLVERS", "get_solver", "solve"]
 SOLVERS: dict[str, type[Solver]] = {
     cls.name: cls for cls in (
         Characteristics, LaxOleinik, Godunov, Muscl, WavePropagation, Clawpack, SharpClaw,
-        PyPDE)
+        PyPDE, PSystemFV, PSystemClawpack, LongWave)
 }
 
 

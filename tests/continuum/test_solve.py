@@ -34,7 +34,8 @@ OWN = [name for name, cls in SOLVERS.items() if not cls.requires]
 
 
 def test_solvers_registry_lists_every_method_with_its_attributes():
-    assert OWN == ["characteristics", "lax_oleinik", "godunov", "muscl", "wave_propagation"]
+    assert OWN == ["characteristics", "lax_oleinik", "godunov", "muscl", "wave_propagation",
+                   "psystem_fv"]
     for name, cls in SOLVERS.items():
         assert cls.name == name and issubclass(cls, Solver)
         assert cls.order >= 1 and isinstance(cls.requires, tuple)
