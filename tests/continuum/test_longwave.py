@@ -132,11 +132,15 @@ def test_longwave_small_eps_approaches_the_scalar_law_before_breaking():
     grid = Grid(x_min=-100.0, x_max=140.0, cells=960)
     exact = solve(flux, prof, grid, [t], method="characteristics").strain[-1]
     field = solve(flux, prof, grid, [t], method="longwave_pypde", eps=0.1,
-                  form="regularized") if "longwave_pypde" in SOLVERS else LongWave(
-        eps=0.1, form="regularized").run(flux, prof, grid, [t])
+                  form="regularized")
     err = np.abs(field.strain[-1] - exact).sum() * grid.dx / prof.mass()
     print(f"longwave eps = 0.1 against characteristics: L1 {err:.3e}")
     assert err < 4e-3, err
+
+
+def test_longwave_is_registered():
+    assert SOLVERS["longwave_pypde"] is LongWave and LongWave.requires == ("pde",)
+    assert {"psystem_fv", "psystem_clawpack"} <= set(SOLVERS)
 
 
 def test_longwave_refuses_the_ill_posed_grids_naming_the_bound():
