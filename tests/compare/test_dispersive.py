@@ -163,3 +163,39 @@ def test_front_scene_refuses_what_it_cannot_set_up():
             else FRONT + f"[chain]\n{change}\n"
         with pytest.raises(SceneError, match=words):
             Scene.from_toml(text, source="front.toml")
+
+
+# --- the built-in scene dsw: where each continuum model stops agreeing -----------------
+
+def _dsw_rows(scene):
+    from compare.dispersive import dsw_table
+    from compare.run import run
+
+    return {r["source"]: r for r in dsw_table(run(scene))}
+
+
+def test_dispersive_model_sees_the_oscillations_the_first_order_ones_miss():
+    """A shortened ``dsw`` (to 2 T_s): the regularized long-wave model's lead moves with
+    the lattice's (1 %); the p-system and the Burgers reduction have no oscillation."""
+    from compare.scene import Scene
+
+    scene = Scene.load("dsw").replace(**{"outputs.profile_times": [0.0, "1 Ts", "2 Ts"],
+                                         "outputs.spacetime": False})
+    rows = _dsw_rows(scene)
+    lattice, model = rows["lattice"], rows["longwave_pypde"]
+    assert model["lead_speed"] == pytest.approx(lattice["lead_speed"], rel=0.01)
+    assert model["lead_amplitude_over_D"] == pytest.approx(lattice["lead_amplitude_over_D"],
+                                                           rel=0.05)
+    for first_order in ("psystem_fv", "lax_oleinik"):
+        assert math.isnan(rows[first_order]["lead_speed"])
+
+
+@pytest.mark.slow
+def test_builtin_dsw_scene_to_six_shock_times():
+    rows = _dsw_rows("dsw")
+    kdv = rows["KdV / Whitham"]["lead_speed"]
+    assert rows["lattice"]["lead_speed"] == pytest.approx(kdv, rel=0.01)
+    assert rows["longwave_pypde"]["lead_speed"] == pytest.approx(
+        rows["lattice"]["lead_speed"], rel=0.005)
+    assert rows["longwave_pypde"]["wavelength"] == pytest.approx(
+        rows["lattice"]["wavelength"], abs=2.0)
