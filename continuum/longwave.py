@@ -56,7 +56,6 @@ interval, steppers cached and compiled off the clock.
 from __future__ import annotations
 
 import math
-import time as _time
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -64,8 +63,9 @@ import numba as nb
 import numpy as np
 
 from ._checks import optional_fraction, positive
-from .errors import IncompleteRunError, NonFiniteError
+from .errors import NonFiniteError
 from .flux import CappedFlux
+from .mol import march_fixed
 from .profiles import Profile
 from .psystem import _check_initial_velocity
 from .solver import Outcome, Solver, floored_flux, speed_bound
@@ -347,36 +347,11 @@ class LongWave(Solver):
         state = pde.FieldCollection([pde.ScalarField(pgrid, y0.copy()),
                                      pde.ScalarField(pgrid, w0.copy())])
         eq = _equation(params, grid.dx, self.eps, _FORM_CODE[self.form], periodic)
-        dt_max = self.cfl * grid.dx / max(speed, 1e-300)
-        counts, t_now = [], 0.0
-        for t in times:
-            counts.append(max(1, math.ceil((t - t_now) / dt_max * (1 - 1e-12)))
-                          if t > t_now else 0)
-            t_now = float(t)
-        if sum(counts) > self.max_steps:
-            raise IncompleteRunError(
-                f"{self.name}: reaching T = {float(times[-1]):.10g} needs {sum(counts)} fixed "
-                f"steps > max_steps = {self.max_steps}; raise `max_steps` or coarsen the grid")
-        steppers: dict[float, object] = {}
-        ys, ws, steps, clock, t_now = [], [], 0, 0.0, 0.0
-        for t, n in zip(times, counts, strict=True):
-            if t > t_now:
-                dt = (t - t_now) / n
-                key = float(f"{dt:.12e}")
-                if key not in steppers:
-                    cls = getattr(pde.solvers, SCHEMES[self.scheme][0])
-                    solver = cls(eq, backend="numba", adaptive=False)
-                    steppers[key] = solver.make_stepper(state, dt=dt)
-                    steppers[key](state.copy(), 0.0, dt)  # compile off the clock
-                t0 = _time.perf_counter()
-                steppers[key](state, t_now, t)
-                clock += _time.perf_counter() - t0
-                steps += n
-                t_now = float(t)
-            data = np.array(state.data, dtype=float)
-            if not np.all(np.isfinite(data)):
-                raise NonFiniteError(f"{self.name}: non-finite values by T = {t:.6g}; lower "
-                                     "`cfl` or use form='regularized'")
+        frames, steps, clock = march_fixed(
+            eq, state, times, self.cfl * grid.dx / max(speed, 1e-300), self.scheme,
+            self.max_steps, self.name, "lower `cfl` or use form='regularized'")
+        ys, ws = [], []
+        for data in frames:
             ys.append(data[0])
             w = data[1]
             w_next = np.roll(w, -1) if periodic else np.append(w[1:], w[-1])

@@ -140,46 +140,70 @@ class PyPDE(Solver):
         pgrid = pde.CartesianGrid([[grid.x_min, grid.x_max]], [grid.cells], periodic=periodic)
         field = pde.ScalarField(pgrid, q0.copy())
         eq = _equation(flux, periodic)
-        dt_max = self.cfl * grid.dx / max(speed, 1e-300)
-        counts, t_now = [], 0.0
-        for t in times:  # the step count of each interval, known before any step
-            counts.append(max(1, math.ceil((t - t_now) / dt_max * (1 - 1e-12)))
-                          if t > t_now else 0)
-            t_now = float(t)
-        if sum(counts) > self.max_steps:
-            raise IncompleteRunError(
-                f"{self.name}: reaching T = {float(times[-1]):.10g} needs {sum(counts)} fixed "
-                f"steps > max_steps = {self.max_steps}; raise `max_steps` or coarsen the grid")
-        steppers: dict[float, object] = {}
-        frames, steps, clock, t_now = [], 0, 0.0, 0.0
         bar = None
         if self.progress:
             from tqdm.auto import tqdm
 
             bar = tqdm(total=len(times), desc="py-pde", unit="frame", leave=False)
-        for t, n in zip(times, counts, strict=True):
-            if t > t_now:
-                dt = (t - t_now) / n
-                key = float(f"{dt:.12e}")  # relative: round(dt, 15) merges every dt < 5e-16
-                if key not in steppers:
-                    cls = getattr(pde.solvers, SCHEMES[self.scheme][0])
-                    solver = cls(eq, backend="numba", adaptive=False)
-                    steppers[key] = solver.make_stepper(field, dt=dt)
-                    steppers[key](field.copy(), 0.0, dt)  # compile off the clock
-                t0 = _time.perf_counter()
-                steppers[key](field, t_now, t)
-                clock += _time.perf_counter() - t0
-                steps += n
-                t_now = float(t)
-            data = np.array(field.data, dtype=float)
-            if not np.all(np.isfinite(data)):
-                raise NonFiniteError(f"py-pde produced a non-finite value by T = {t:.6g}; "
-                                     "reduce `cfl`")
-            frames.append(data)
-            if bar is not None:
-                bar.update(1)
+        frames, steps, clock = march_fixed(
+            eq, field, times, self.cfl * grid.dx / max(speed, 1e-300), self.scheme,
+            self.max_steps, self.name, "reduce `cfl`", on_frame=bar.update if bar else None)
         if bar is not None:
             bar.close()
         return Outcome(np.array(frames), steps=steps, max_cfl=self.cfl if steps else None,
                        rhs_evaluations=steps * SCHEMES[self.scheme][2],
                        compute_seconds=clock)
+
+
+def march_fixed(eq, state, times, dt_max: float, scheme: str, max_steps: int, name: str,
+                remedy: str, on_frame=None):
+    """March a py-pde ``state`` of ``eq`` with fixed steps to every time of ``times``.
+
+    Each interval gets the fewest equal steps of at most ``dt_max`` (py-pde ends a fixed-
+    step run at ``round(T / dt) dt``, so ``dt`` divides the interval exactly); the step
+    total is checked against ``max_steps`` before any step (IncompleteRunError), steppers
+    are compiled once per distinct ``dt`` and off the clock, and a non-finite frame is a
+    NonFiniteError naming ``name`` and ``remedy``.
+
+    Returns
+    -------
+    frames : list of ndarray
+        ``state.data`` at each time (copies).
+    steps : int
+    seconds : float
+        Time spent stepping (compilation excluded).
+    """
+    counts, t_now = [], 0.0
+    for t in times:  # the step count of each interval, known before any step
+        counts.append(max(1, math.ceil((t - t_now) / dt_max * (1 - 1e-12)))
+                      if t > t_now else 0)
+        t_now = float(t)
+    if sum(counts) > max_steps:
+        raise IncompleteRunError(
+            f"{name}: reaching T = {float(times[-1]):.10g} needs {sum(counts)} fixed "
+            f"steps > max_steps = {max_steps}; raise `max_steps` or coarsen the grid")
+    import pde.solvers
+
+    steppers: dict[float, object] = {}
+    frames, steps, clock, t_now = [], 0, 0.0, 0.0
+    for t, n in zip(times, counts, strict=True):
+        if t > t_now:
+            dt = (t - t_now) / n
+            key = float(f"{dt:.12e}")  # relative: round(dt, 15) merges every dt < 5e-16
+            if key not in steppers:
+                cls = getattr(pde.solvers, SCHEMES[scheme][0])
+                solver = cls(eq, backend="numba", adaptive=False)
+                steppers[key] = solver.make_stepper(state, dt=dt)
+                steppers[key](state.copy(), 0.0, dt)  # compile off the clock
+            t0 = _time.perf_counter()
+            steppers[key](state, t_now, t)
+            clock += _time.perf_counter() - t0
+            steps += n
+            t_now = float(t)
+        data = np.array(state.data, dtype=float)
+        if not np.all(np.isfinite(data)):
+            raise NonFiniteError(f"{name}: non-finite values by T = {t:.6g}; {remedy}")
+        frames.append(data)
+        if on_frame is not None:
+            on_frame(1)
+    return frames, steps, clock
