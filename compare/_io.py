@@ -114,3 +114,28 @@ def versions() -> dict:
         except md.PackageNotFoundError:
             out[dist] = None
     return out
+
+
+def plain(obj, keep_nonfinite: bool = False):
+    """A JSON-ready copy: dataclasses as dicts, numpy scalars and arrays as Python.
+
+    Non-finite floats become None (NaN) and ``"inf"`` / ``"-inf"`` for strict JSON; with
+    ``keep_nonfinite`` they stay floats (Python's json writes and reads them back exactly:
+    the sweep records, compared bit for bit).
+    """
+    import dataclasses
+    import math
+
+    import numpy as np
+
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        obj = dataclasses.asdict(obj)
+    if isinstance(obj, dict):
+        return {str(k): plain(v, keep_nonfinite) for k, v in obj.items()}
+    if isinstance(obj, list | tuple | np.ndarray):
+        return [plain(v, keep_nonfinite) for v in obj]
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not keep_nonfinite and not math.isfinite(obj):
+        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+    return obj

@@ -16,7 +16,6 @@ one does not write are left in place.
 
 from __future__ import annotations
 
-import dataclasses
 import io
 import json
 import math
@@ -27,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from . import figures
+from ._io import plain as _plain
 from ._io import versions, write_folder
 from .document import (
     Code,
@@ -58,20 +58,6 @@ def _fmt(value) -> str:
 def _params(d: dict) -> str:
     return ", ".join(f"{k}={_fmt(v)}" for k, v in d.items()) or "—"
 
-
-def _plain(obj):
-    """A JSON-ready copy: numpy scalars and arrays as Python, NaN as None, inf as "inf"."""
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        obj = dataclasses.asdict(obj)
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple | np.ndarray):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
-    return obj
 
 
 def _slug(name: str) -> str:

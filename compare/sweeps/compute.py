@@ -8,28 +8,15 @@ the point is caught and returned as its error: the sweep goes on.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import os
 import socket
 import time
 
-import numpy as np
+from .._io import plain
 
 __all__ = ["compute", "summarise"]
 
-
-def _plain(obj):
-    """Python floats, ints, strings, lists and dicts only (NaN and inf kept as floats)."""
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        obj = dataclasses.asdict(obj)
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple | np.ndarray):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
 
 
 @functools.cache
@@ -55,7 +42,8 @@ def summarise(result) -> dict:
         t_end = stats.stop_time if stats.stopped_early else (run.t[-1] if run.t.size else None)
         lattice = {"contacts": int(run.strain.shape[1]), "t_end": t_end,
                    "steps": int(stats.steps), "stopped_early": bool(stats.stopped_early)}
-    return _plain({"shock": shock, "scores": list(result.scores), "lattice": lattice})
+    return plain({"shock": shock, "scores": list(result.scores), "lattice": lattice},
+                 keep_nonfinite=True)
 
 
 def compute(scene_toml: str, source: str = "sweep point") -> dict:
@@ -74,7 +62,7 @@ def compute(scene_toml: str, source: str = "sweep point") -> dict:
     try:
         result = run(Scene.from_toml(scene_toml, source=source))
         out.update(status="ok", result=summarise(result), error=None,
-                   timings=_plain(result.timings))
+                   timings=plain(result.timings, keep_nonfinite=True))
     except Exception as exc:  # noqa: BLE001 - recorded, and the sweep goes on
         lines = str(exc).strip().splitlines()
         out.update(status="error", result=None, error={
