@@ -134,6 +134,13 @@ def _check_axis_key(source, axis):
                   "solvers.<method>.<option>")
 
 
+def _parse(text: str, source: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SceneError(f"{source}: not valid TOML: {exc}") from None
+
+
 def point_key(scene: Scene) -> str:
     """The content key of a point: a hash of everything in the scene that changes its result
     (the resolved physics, solvers and outputs; not its name, description or source)."""
@@ -184,21 +191,14 @@ class Sweep:
             text = p.read_text()
         except OSError as exc:
             raise SceneError(f"{path}: cannot read the sweep file ({exc.strerror})") from None
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise SceneError(f"{path}: not valid TOML: {exc}") from None
+        data = _parse(text, str(path))
         if "axes" not in data and "sweep" in data:
             return cls.from_scene(Scene.from_dict(data, source=str(path)))
         return cls.from_dict(data, source=str(path), folder=p.parent, text=text)
 
     @classmethod
     def from_toml(cls, text: str, source: str = "<string>", folder=".") -> Sweep:
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise SceneError(f"{source}: not valid TOML: {exc}") from None
-        return cls.from_dict(data, source=source, folder=folder, text=text)
+        return cls.from_dict(_parse(text, source), source=source, folder=folder, text=text)
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "<dict>", folder=".", text: str = "") -> Sweep:
@@ -286,7 +286,17 @@ class Sweep:
         return _short(self.axes)
 
     def points(self) -> list[Point]:
-        """Every point, in order (the last axis varies fastest in a grid)."""
+        """Every point, in order (the last axis varies fastest in a grid).
+
+        Built (every point a validated scene) once per sweep, when it is loaded, and
+        shared after: the points are frozen."""
+        cached = self.__dict__.get("_points")
+        if cached is None:
+            cached = self._build_points()
+            object.__setattr__(self, "_points", cached)
+        return list(cached)
+
+    def _build_points(self) -> list[Point]:
         names = list(self.axes)
         combos = (itertools.product(*self.axes.values()) if self.mode == "grid"
                   else zip(*self.axes.values(), strict=True))
