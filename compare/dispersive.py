@@ -32,8 +32,8 @@ import numpy as np
 
 from ._registry import real
 
-__all__ = ["DSWFronts", "KdVPrediction", "dsw_fronts", "kdv_prediction", "leading_peaks",
-           "piston_strain", "piston_velocity"]
+__all__ = ["DSWFronts", "KdVPrediction", "dsw_fronts", "fit_speed", "kdv_prediction",
+           "leading_peaks", "piston_strain", "piston_velocity"]
 
 
 def _material(p, delta0) -> tuple[float, float]:
@@ -48,14 +48,19 @@ def _material(p, delta0) -> tuple[float, float]:
     return p, delta0
 
 
+def _flux_constants(p: float) -> tuple[float, float]:
+    """``alpha = 2 sqrt(p) / (p + 1)`` and ``c = (p + 1) / 2``: ``int_0^D phi = alpha
+    ((d0 + D)^c - d0^c)``."""
+    return 2 * math.sqrt(p) / (p + 1), (p + 1) / 2
+
+
 def piston_velocity(p: float, delta0: float, strain: float) -> float:
     """The piston speed ``V = int_0^D phi(s) ds`` that leaves the strain ``D`` behind."""
     p, delta0 = _material(p, delta0)
     strain = real("strain", strain)
     if not strain > 0:
         raise ValueError(f"`strain` must be > 0 (a compression), got {strain!r}")
-    alpha = 2 * math.sqrt(p) / (p + 1)
-    c = (p + 1) / 2
+    alpha, c = _flux_constants(p)
     return alpha * ((delta0 + strain) ** c - delta0 ** c)
 
 
@@ -66,8 +71,7 @@ def piston_strain(p: float, delta0: float, velocity: float) -> float:
     velocity = real("velocity", velocity)
     if not velocity > 0:
         raise ValueError(f"`velocity` must be > 0 (the piston pushes in), got {velocity!r}")
-    alpha = 2 * math.sqrt(p) / (p + 1)
-    c = (p + 1) / 2
+    alpha, c = _flux_constants(p)
     return (velocity / alpha + delta0 ** c) ** (1 / c) - delta0
 
 
@@ -152,6 +156,14 @@ def leading_peaks(strain: np.ndarray, n: np.ndarray, level: float,
     return pos, amp, gap
 
 
+def fit_speed(t, position, t_from: float) -> float:
+    """Slope of the least-squares line through the finite ``position`` at the times
+    ``t >= t_from``; nan with fewer than two."""
+    t, position = np.asarray(t, float), np.asarray(position, float)
+    use = (t >= t_from) & np.isfinite(position)
+    return float(np.polyfit(t[use], position[use], 1)[0]) if use.sum() >= 2 else math.nan
+
+
 @dataclass(frozen=True)
 class DSWFronts:
     """A measured DSW: the leading oscillation's speed, amplitude and wavelength.
@@ -202,9 +214,7 @@ def dsw_fronts(t, n, strain, D: float, level: float = 0.5, fit_from: float = 0.0
         raise ValueError(f"`level` must satisfy 0 < level < 2, got {level!r}")
     t = np.asarray(t, float)
     pos, amp, gap = leading_peaks(strain, n, level * D)
-    use = (t >= fit_from) & np.isfinite(pos)
-    speed = float(np.polyfit(t[use], pos[use], 1)[0]) if use.sum() >= 2 else math.nan
-    return DSWFronts(lead_speed=speed, lead_amplitude=float(amp[-1]),
+    return DSWFronts(lead_speed=fit_speed(t, pos, fit_from), lead_amplitude=float(amp[-1]),
                      wavelength=float(gap[-1]), t=t, position=pos, amplitude=amp,
                      spacing=gap)
 
@@ -228,12 +238,10 @@ def dsw_table(result, level: float = 0.5, fit_from: float = 0.3) -> list[dict]:
     pred = kdv_prediction(scene.p, scene.delta0, D)
     rows = [{"source": "KdV / Whitham", "lead_speed": pred.leading, "lead_speed_vs_kdv": 0.0,
              "lead_amplitude_over_D": 2.0, "wavelength": math.nan}]
-    sides = {"lattice": (run.t, run.strain)}
-    for method, al in result.aligned.items():
-        sides[method] = (al.t, al.continuum)
-    for name, (t, strain) in sides.items():
-        f = dsw_fronts(t, run.n if name == "lattice" else result.aligned[name].n, strain, D,
-                       level=level, fit_from=fit_from * float(np.max(t)))
+    sides = {"lattice": (run.t, run.n, run.strain)}
+    sides.update({method: (al.t, al.n, al.continuum) for method, al in result.aligned.items()})
+    for name, (t, n, strain) in sides.items():
+        f = dsw_fronts(t, n, strain, D, level=level, fit_from=fit_from * float(np.max(t)))
         rows.append({"source": name, "lead_speed": f.lead_speed,
                      "lead_speed_vs_kdv": f.lead_speed / pred.leading - 1,
                      "lead_amplitude_over_D": f.lead_amplitude / D,

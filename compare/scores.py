@@ -32,6 +32,7 @@ import numpy as np
 
 from ._registry import real, resolve
 from .align import Aligned
+from .dispersive import fit_speed, leading_peaks
 
 __all__ = [
     "SCORES", "FrontPosition", "L1", "L2", "LeadAmplitude", "LeadSpeed", "Linf",
@@ -587,12 +588,6 @@ class Onset(Score):
 
 
 # -- dispersive shocks -------------------------------------------------------------------
-def _lead(strain, n, level):
-    from .dispersive import leading_peaks
-
-    return leading_peaks(strain, n, level)
-
-
 @dataclass(frozen=True, kw_only=True)
 class _Leading(Score):
     """Base of the scores of the leading oscillation (the foremost maximum above
@@ -614,8 +609,8 @@ class _Leading(Score):
 
     def both(self, aligned: Aligned):
         level = self.level * aligned.amplitude
-        return (_lead(aligned.lattice, aligned.n, level),
-                _lead(aligned.continuum, aligned.n, level))
+        return (leading_peaks(aligned.lattice, aligned.n, level),
+                leading_peaks(aligned.continuum, aligned.n, level))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -676,13 +671,7 @@ class LeadSpeed(_Leading):
     def __call__(self, aligned: Aligned) -> list[ScoreRecord]:
         aligned = _check_aligned(aligned)
         t = np.asarray(aligned.t, float)
-        use = t >= self.fit_from * t[-1]
-        speeds = []
-        for pos, _, _ in self.both(aligned):
-            ok = use & np.isfinite(pos)
-            speeds.append(float(np.polyfit(t[ok], pos[ok], 1)[0]) if ok.sum() >= 2
-                          else math.nan)
-        sl, sc = speeds
+        sl, sc = (fit_speed(t, pos, self.fit_from * t[-1]) for pos, _, _ in self.both(aligned))
         value = sc / sl - 1.0 if math.isfinite(sl) and sl != 0.0 else math.nan
         return [ScoreRecord(score=self.name, t=float(t[-1]), T=float(aligned.T[-1]),
                             value=value, params=self.describe(),
