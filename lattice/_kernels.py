@@ -3,13 +3,11 @@ r"""Compiled kernels of the chain: forces, the kick-drift stage, damping, full s
 One kernel per algorithm, specialised by its arguments:
 
 * ``forces`` maps strains to contact forces for every law code (``laws.py``).
-  The Hertz law has three exponent modes: ``p = k + 1/2`` (``x**k * sqrt(x)``,
-  vectorized by LLVM), integer ``p`` (products) and general ``p``.
+  The Hertz law has three exponent modes: ``p = k + 1/2`` (``x**k * sqrt(x)``),
+  integer ``p`` (products) and general ``p`` (the branch-free power kernel
+  :func:`lattice._power.power`, see ``docs/kernels.md``); all three vectorize.
 * ``stage`` kicks the velocities with the current forces, drifts the displacements
   and evaluates the new strains and forces, in vectorizable loops.
-  ``base_stage`` stops at the clipped base :math:`[\delta_0 + y]_+` so that numpy's
-  SIMD ``np.power`` (about 4x numba's scalar ``x ** p`` here, see the bench)
-  finishes the job: that is the general-``p`` path (``simulate._System``).
 * ``advance`` runs whole steps of a kick-drift composition in one compiled loop.
 * ``damp`` is the dashpot sub-flow (Heun's method, second order).
 
@@ -25,6 +23,7 @@ import math
 import numba as nb
 import numpy as np
 
+from ._power import power
 from .laws import FPUT_CODE, HERTZ_BONDED, HERTZ_CLIPPED, LINEAR, TODA
 
 FIXED, FREE, PERIODIC = 0, 1, 2
@@ -69,7 +68,7 @@ def forces(code, pmode, k, c0, c1, y, f, lo, hi):
             for i in range(lo, hi):
                 x = c1 + y[i]
                 x = x if (x > 0.0 or not clip) else 0.0
-                f[i] = x**c0
+                f[i] = power(x, c0)
     elif code == LINEAR:
         for i in range(lo, hi):
             f[i] = c0 * (c1 + y[i])
@@ -142,32 +141,6 @@ def stage(u, v, f, y, invm, bh, ah, bc, wl, wr, winding, code, pmode, k, c0, c1)
 
 
 @_jit
-def base_stage(u, v, f, invm, prm, bc):
-    """The general-p Hertz stage: kick, drift, then ``f <- [d0 + y]_+`` (the base);
-    ``np.power(f, p, out=f)`` finishes the forces outside.  ``prm`` packs
-    ``(bh, ah, wall_left, wall_right, winding, d0)``: few arguments keep the
-    per-call dispatch cost (microseconds) small beside the work."""
-    bh, ah, wl, wr, winding, d0 = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5]
-    kick_drift(u, v, f, invm, bh, ah)
-    n = u.size
-    for i in range(1, n):
-        x = d0 + u[i - 1] - u[i]
-        f[i] = x if x > 0.0 else 0.0
-    if bc == FIXED:
-        x = d0 + wl - u[0]
-        f[0] = x if x > 0.0 else 0.0
-        x = d0 + u[n - 1] - wr
-        f[n] = x if x > 0.0 else 0.0
-    elif bc == FREE:
-        f[0] = 0.0
-        f[n] = 0.0
-    else:
-        x = d0 + winding + u[n - 1] - u[0]
-        f[0] = x if x > 0.0 else 0.0
-        f[n] = f[0]
-
-
-@_jit
 def damp(v, f, invm, gh, bc, vwall, clip):
     r"""Dashpot sub-flow over a time ``gh / gamma``: Heun's method on
     :math:`\dot v_n = \gamma\,(w_n - w_{n+1}) / m_n`, :math:`w_k = v_{k-1} - v_k`,
@@ -237,12 +210,8 @@ def first_nonfinite(u, v):
 def acceleration(u, v, y, f, invm, bc, wl, wr, winding, code, pmode, k, c0, c1, gamma, vwall):
     """Accelerations of every bead (for the ``dop853`` right-hand side)."""
     strains(u, y, bc, wl, wr, winding)
-    if pmode == P_GENERAL and code == HERTZ_CLIPPED:
-        np.power(np.maximum(c1 + y, 0.0), c0, out=f)
-        close_ends(bc, code, f)
-    else:
-        forces(code, pmode, k, c0, c1, y, f, 0, y.size)
-        close_ends(bc, code, f)
+    forces(code, pmode, k, c0, c1, y, f, 0, y.size)
+    close_ends(bc, code, f)
     acc = f[:-1] - f[1:]
     if gamma > 0.0:
         w = np.empty_like(f)

@@ -138,7 +138,7 @@ class Composition(Integrator):
         """Take ``n`` steps of size ``h`` from ``t0``; return (steps, force evaluations)."""
         a = np.asarray(self.a)
         b = np.asarray(self.b)
-        (sys.python_steps if sys.numpy_power else sys.compiled_steps)(a, b, h, n, t0)
+        sys.compiled_steps(a, b, h, n, t0)
         return n, n * self.stages
 
 

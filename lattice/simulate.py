@@ -20,7 +20,7 @@ from . import _validate as check
 from .chain import BOUNDARIES, Chain
 from .errors import NonFiniteError
 from .integrators import Auto, Composition, get_integrator
-from .laws import HERTZ_CLIPPED, Hertz
+from .laws import Hertz
 from .state import State
 
 __all__ = ["LatticeRun", "RunStats", "simulate", "stability_bound"]
@@ -111,7 +111,6 @@ class _System:
         self.pmode, self.k = K.P_INTEGER, 0
         if isinstance(law, Hertz):
             self.pmode, self.k = K.exponent_mode(law.p)
-        self.numpy_power = self.code == HERTZ_CLIPPED and self.pmode == K.P_GENERAL
         self.bc = BOUNDARIES[chain.boundary]
         self.u, self.v = state.u.copy(), state.v.copy()
         self.wl0, self.wr = state.walls
@@ -131,36 +130,14 @@ class _System:
     def refresh_forces(self, t):
         """Recompute the forces of the current displacements (first same as last)."""
         K.strains(self.u, self.y, self.bc, self.wall(t), self.wr, self.winding)
-        if self.numpy_power:
-            np.power(np.maximum(self.c1 + self.y, 0.0), self.c0, out=self.f)
-        else:
-            K.forces(self.code, self.pmode, self.k, self.c0, self.c1, self.y, self.f, 0,
-                     self.y.size)
+        K.forces(self.code, self.pmode, self.k, self.c0, self.c1, self.y, self.f, 0,
+                 self.y.size)
         K.close_ends(self.bc, self.code, self.f)
 
     def compiled_steps(self, a, b, h, n, t0):
         K.advance(self.u, self.v, self.f, self.y, self.invm, a, b, h, n, t0, self.bc,
                   self.wl0, self.vp, self.wr, self.winding, self.code, self.pmode, self.k,
                   self.c0, self.c1, self.gamma)
-
-    def python_steps(self, a, b, h, n, t0):
-        """General-p Hertz: compiled stages, numpy's SIMD power between them."""
-        u, v, f, invm, bc = self.u, self.v, self.f, self.invm, self.bc
-        wl0, vp, p, gamma = self.wl0, self.vp, self.c0, self.gamma
-        power, stage, m = np.power, K.base_stage, a.size
-        c = np.cumsum(a) * h
-        prm = np.array([0.0, 0.0, wl0, self.wr, self.winding, self.c1])
-        for s in range(n):
-            t = t0 + s * h
-            if gamma > 0.0:
-                K.damp(v, f, invm, 0.5 * gamma * h, bc, vp, True)
-            for i in range(m):
-                prm[0], prm[1], prm[2] = b[i] * h, a[i] * h, wl0 + vp * (t + c[i])
-                stage(u, v, f, invm, prm, bc)
-                power(f, p, out=f)
-            K.kick(v, f, invm, b[m] * h)
-            if gamma > 0.0:
-                K.damp(v, f, invm, 0.5 * gamma * h, bc, vp, True)
 
     def rhs(self, t, z):
         n = self.u.size
