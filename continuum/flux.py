@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._checks import finite, in_set, nonnegative, positive
+from ._power import clipped_power
 
 __all__ = ["CappedFlux", "Flux"]
 
@@ -89,16 +90,15 @@ class Flux:
         return np.maximum(self.delta0 + np.asarray(y, dtype=float), 0.0)
 
     def f(self, y: np.ndarray | float) -> np.ndarray:
-        """Signed flux ``direction * alpha * [delta0 + y]_+^c``, same shape as ``y``."""
-        return self.direction * self.alpha * np.power(self.base(y), self.c)
+        """Signed flux ``direction * alpha * [delta0 + y]_+^c``, same shape as ``y``
+        (by the power kernel of ``continuum/_power.py``, docs/kernels.md)."""
+        return clipped_power(y, self.delta0, self.c, self.direction * self.alpha)
 
     def phi(self, y: np.ndarray | float) -> np.ndarray:
         """Unsigned characteristic speed ``sqrt(p) [delta0 + y]_+^((p-1)/2)`` (0 where clipped)."""
         y = np.asarray(y, dtype=float)
-        raw = self.delta0 + y
-        with np.errstate(divide="ignore"):
-            out = math.sqrt(self.p) * np.power(np.maximum(raw, 0.0), 0.5 * (self.p - 1.0))
-        return np.where(raw < 0.0, 0.0, out)
+        out = clipped_power(y, self.delta0, 0.5 * (self.p - 1.0), math.sqrt(self.p))
+        return np.where(self.delta0 + y < 0.0, 0.0, out)
 
     def df(self, y: np.ndarray | float) -> np.ndarray:
         """Signed characteristic speed ``f'(y) = direction * phi(y)``, same shape as ``y``."""

@@ -53,6 +53,7 @@ import numba as nb
 import numpy as np
 
 from ._checks import optional_fraction, positive
+from ._power import clipped_power
 from .errors import CFLError, IncompleteRunError, NonFiniteError
 from .flux import CappedFlux, Flux
 from .fv import _kernels as K
@@ -103,10 +104,10 @@ class Stress:
         y = np.asarray(y, dtype=float)
         if isinstance(fl, CappedFlux):
             lv = fl.level
-            top = np.power(np.maximum(d0 + np.maximum(y, lv), 0.0), p) - d0 ** p
+            top = clipped_power(np.maximum(y, lv), d0, p) - d0 ** p
             s_l = float(fl.flux.phi(lv)) ** 2
             return np.where(y >= lv, top, (d0 + lv) ** p - d0 ** p + s_l * (y - lv))
-        return np.power(np.maximum(d0 + y, 0.0), p) - d0 ** p
+        return clipped_power(y, d0, p) - d0 ** p
 
     def dsigma(self, y: np.ndarray) -> np.ndarray:
         """``sigma'(y) = f'(y)^2`` (0 where clipped, ``inf`` at the p < 1 vacuum)."""
@@ -114,15 +115,16 @@ class Stress:
             return np.square(self.flux.df(y))
 
     def both(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(sigma(y), sigma'(y))`` with one ``np.power`` for a plain :class:`Flux`
+        """``(sigma(y), sigma'(y))`` with one power for a plain :class:`Flux`
         (``sigma' = p b^p / b``, its limit where ``b = [d0 + y]_+ = 0``): about 2x faster
-        than :meth:`sigma` and :meth:`dsigma` apart, equal to rounding (tested)."""
+        than :meth:`sigma` and :meth:`dsigma` apart, equal to rounding (tested).  Powers
+        by the kernel of ``continuum/_power.py`` (docs/kernels.md)."""
         fl = self.flux
         if type(fl) is not Flux:
             return self.sigma(y), self.dsigma(y)
         raw = np.asarray(y, dtype=float) + fl.delta0
         b = np.maximum(raw, 0.0)
-        bp = np.power(b, fl.p)
+        bp = clipped_power(b, 0.0, fl.p)
         with np.errstate(divide="ignore", invalid="ignore"):
             d = fl.p * bp / b
         zero = b == 0.0

@@ -23,30 +23,14 @@ import math
 import numba as nb
 import numpy as np
 
-from ._power import power
+from ._power import P_GENERAL, P_HALF, P_INTEGER, exponent_mode, power, power_signed
+from ._power import ipow as _ipow
 from .laws import FPUT_CODE, HERTZ_BONDED, HERTZ_CLIPPED, LINEAR, TODA
 
 FIXED, FREE, PERIODIC = 0, 1, 2
-P_GENERAL, P_HALF, P_INTEGER = 0, 1, 2
+__all__ = ["P_GENERAL", "P_HALF", "P_INTEGER", "exponent_mode"]  # re-exported
 
 _jit = nb.njit(cache=True, fastmath=False, error_model="numpy")
-
-
-def exponent_mode(p: float) -> tuple[int, int]:
-    """(mode, k) of a Hertz exponent: ``p = k + 1/2``, integer ``p = k``, or general."""
-    if p == round(p) and p <= 16:
-        return P_INTEGER, int(round(p))
-    if 2 * p == round(2 * p) and p <= 16.5:
-        return P_HALF, int(p - 0.5)
-    return P_GENERAL, 0
-
-
-@_jit
-def _ipow(x, k):
-    r = 1.0
-    for _ in range(k):
-        r *= x
-    return r
 
 
 @_jit
@@ -64,11 +48,13 @@ def forces(code, pmode, k, c0, c1, y, f, lo, hi):
                 x = c1 + y[i]
                 x = x if (x > 0.0 or not clip) else 0.0
                 f[i] = _ipow(x, k)
-        else:
+        elif clip:
             for i in range(lo, hi):
                 x = c1 + y[i]
-                x = x if (x > 0.0 or not clip) else 0.0
-                f[i] = power(x, c0)
+                f[i] = power(x if x > 0.0 else 0.0, c0)
+        else:
+            for i in range(lo, hi):
+                f[i] = power_signed(c1 + y[i], c0)
     elif code == LINEAR:
         for i in range(lo, hi):
             f[i] = c0 * (c1 + y[i])

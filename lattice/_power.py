@@ -35,7 +35,9 @@ from llvmlite import ir
 from numba.core import types
 from numba.extending import intrinsic
 
-__all__ = ["BOUND_ULP", "power", "power_array", "power_into"]
+__all__ = ["BOUND_ULP", "P_GENERAL", "P_HALF", "P_INTEGER", "clipped_power",
+           "clipped_power_into", "exponent_mode", "ipow", "power", "power_array",
+           "power_into", "power_signed"]
 
 #: The error bound the tests hold :func:`power` to, in units in the last place of the
 #: correctly rounded result (normal results; subnormal results: this many ulps of the
@@ -197,6 +199,17 @@ def power(x, p):
     return res
 
 
+@_jit
+def power_signed(x, p):
+    """``x ** p`` for any float ``x`` with numpy's rule for ``x < 0``: an integer ``p``
+    keeps the sign of ``x ** p`` (odd ``p``: negative), any other ``p`` gives NaN."""
+    r = power(abs(x), p)
+    whole = p == np.floor(p)
+    odd = whole and 0.5 * p != np.floor(0.5 * p)
+    neg = (-r if odd else r) if whole else np.nan
+    return neg if x < 0.0 else r
+
+
 @nb.njit(cache=True, fastmath=False, error_model="numpy")
 def power_into(x, p, out):
     """``out[i] = power(x[i], p)`` over 1-D float arrays (a vectorized loop)."""
@@ -204,9 +217,78 @@ def power_into(x, p, out):
         out[i] = power(x[i], p)
 
 
+def _contiguous(x) -> np.ndarray:
+    """``x`` as a C-contiguous float array of its own shape (0-d kept 0-d)."""
+    a = np.asarray(x, dtype=float)
+    return a if a.flags.c_contiguous else a.copy()
+
+
 def power_array(x, p) -> np.ndarray:
     """``power`` over an array of any shape (a new float array, same shape as ``x``)."""
-    a = np.ascontiguousarray(x, dtype=float)
+    a = _contiguous(x)
     out = np.empty_like(a)
     power_into(a.reshape(-1), float(p), out.reshape(-1))
-    return out
+    return out[()] if out.ndim == 0 else out
+
+
+# -- the special exponents: products and sqrt where they are exact and faster ----------
+P_GENERAL, P_HALF, P_INTEGER = 0, 1, 2
+
+
+def exponent_mode(p: float) -> tuple[int, int]:
+    """``(mode, k)`` of an exponent: integer ``p = k`` (``k`` products), ``p = k + 1/2``
+    (``k`` products and a ``sqrt``), both up to 16, else general (:func:`power`)."""
+    if p == round(p) and 0 <= p <= 16:
+        return P_INTEGER, int(round(p))
+    if 2 * p == round(2 * p) and 0 < p <= 16.5:
+        return P_HALF, int(p - 0.5)
+    return P_GENERAL, 0
+
+
+@_jit
+def ipow(x, k):
+    """``x ** k`` for an integer ``k >= 0`` by ``k`` products (1 for ``k = 0``)."""
+    r = 1.0
+    for _ in range(k):
+        r *= x
+    return r
+
+
+@nb.njit(cache=True, fastmath=False, error_model="numpy")
+def clipped_power_into(y, shift, p, mode, k, scale, out):
+    """``out[i] = scale * [shift + y[i]]_+ ** p`` over 1-D arrays, one vectorized loop
+    per exponent mode (``(mode, k) = exponent_mode(p)``); NaN stays NaN."""
+    if mode == P_INTEGER:
+        for i in range(y.size):
+            x = shift + y[i]
+            x = x if (x > 0.0 or x != x) else 0.0
+            out[i] = scale * ipow(x, k)
+    elif mode == P_HALF:
+        for i in range(y.size):
+            x = shift + y[i]
+            x = x if (x > 0.0 or x != x) else 0.0
+            out[i] = scale * (ipow(x, k) * np.sqrt(x))
+    else:
+        for i in range(y.size):
+            x = shift + y[i]
+            x = x if (x > 0.0 or x != x) else 0.0
+            out[i] = scale * power(x, p)
+
+
+def clipped_power(y, shift: float, p: float, scale: float = 1.0, out=None):
+    """``scale * [shift + y]_+ ** p`` for an array (or number) ``y`` of any shape.
+
+    Exponents ``p = k`` and ``p = k + 1/2`` (``k <= 16``) take products and a ``sqrt``,
+    every other ``p`` the kernel :func:`power`.  Returns a new array (``out`` if given,
+    C-contiguous, same shape), or a numpy scalar for a scalar ``y``.
+    """
+    a = _contiguous(y)
+    if out is None:
+        out = np.empty_like(a)
+    elif out.shape != a.shape or out.dtype != np.float64 or not out.flags.c_contiguous:
+        raise ValueError(f"`out` must be a C-contiguous float64 array of shape {a.shape}, "
+                         f"got {out.dtype} {out.shape}")
+    mode, k = exponent_mode(p)
+    clipped_power_into(a.reshape(-1), float(shift), float(p), mode, k, float(scale),
+                       out.reshape(-1))
+    return out[()] if out.ndim == 0 else out

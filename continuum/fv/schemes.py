@@ -33,6 +33,7 @@ from typing import ClassVar
 import numpy as np
 
 from .._checks import finite, optional_fraction, positive
+from .._power import clipped_power
 from ..errors import ContactLossError, IncompleteRunError, NonFiniteError
 from ..flux import Flux
 from ..solver import Outcome, Solver, floored_flux, speed_bound
@@ -201,15 +202,12 @@ def flux_values(flux, q: np.ndarray, out: np.ndarray) -> np.ndarray:
     """``flux.f(q)`` written into ``out`` (same shape as ``q``).
 
     For a plain :class:`~continuum.flux.Flux` the expression of ``Flux.f``,
-    ``(direction alpha) [delta0 + q]_+^c``, is evaluated in place (no temporaries: half
-    the time of ``flux.f`` on 2e5 states); the result is bitwise that of ``flux.f``
+    ``(direction alpha) [delta0 + q]_+^c``, is evaluated in place by the compiled power
+    kernel (one pass, no temporaries); the result is bitwise that of ``flux.f``
     (tested). Any other flux goes through its own ``f``.
     """
     if type(flux) is Flux:
-        np.add(q, flux.delta0, out=out)
-        np.maximum(out, 0.0, out=out)
-        np.power(out, flux.c, out=out)
-        out *= flux.direction * flux.alpha
+        clipped_power(q, flux.delta0, flux.c, flux.direction * flux.alpha, out=out)
     else:
         out[...] = flux.f(q)
     return out
