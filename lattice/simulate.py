@@ -18,15 +18,22 @@ import numpy as np
 from . import _kernels as K
 from . import _validate as check
 from .chain import BOUNDARIES, Chain
-from .errors import NonFiniteError
+from .errors import IncompleteRunError, NonFiniteError
 from .integrators import Auto, Composition, get_integrator
 from .laws import Hertz
 from .state import State
 
-__all__ = ["LatticeRun", "RunStats", "simulate", "stability_bound"]
+__all__ = ["MAX_STEPS", "LatticeRun", "RunStats", "simulate", "stability_bound"]
 
 #: Steps between two finiteness checks of a fixed-step run.
 CHECK_EVERY = 4096
+#: Default step budget of one run (``simulate(max_steps=...)``): generous, 1e8 steps is
+#: hours of compute at a thousand beads; it turns a run whose cost was misjudged (a tiny
+#: ``dt``, a far end time) into an :class:`~lattice.errors.IncompleteRunError`, never a
+#: hang.  A ``dop853`` step counts as one (its 12 force evaluations as 12 / 12).
+MAX_STEPS = 100_000_000
+#: Force evaluations of one DOP853 step (its budget is counted in evaluations).
+DOP853_STAGES = 12
 #: Compressions below this are left out of the linear stability bound of a p < 1
 #: contact (its stiffness p x^(p-1) is unbounded at x = 0 while its force x^p vanishes).
 STIFFNESS_FLOOR = 1e-6
@@ -122,6 +129,8 @@ class _System:
         self.f = np.empty(n + 1)
         self.steps_done = 0
         self.t_checked = 0.0
+        self.max_steps = MAX_STEPS
+        self.rhs_calls = 0
         self.refresh_forces(0.0)
 
     def wall(self, t):
@@ -140,6 +149,13 @@ class _System:
                   self.c0, self.c1, self.gamma)
 
     def rhs(self, t, z):
+        self.rhs_calls += 1
+        if self.rhs_calls > DOP853_STAGES * (self.max_steps + 1):
+            raise IncompleteRunError(
+                f"dop853 exceeded the step budget `max_steps` = {self.max_steps} "
+                f"({self.rhs_calls} force evaluations, {DOP853_STAGES} a step) at "
+                f"t = {t:.6g}; raise `max_steps`, loosen `rtol`, or use a fixed-step "
+                "integrator")
         n = self.u.size
         acc = K.acceleration(z[:n], z[n:], self.y, self.f, self.invm, self.bc, self.wall(t),
                              self.wr, self.winding, self.code, self.pmode, self.k, self.c0,
@@ -230,7 +246,7 @@ def _check_times(times) -> np.ndarray:
 
 
 def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, record=None,
-             stop=None, progress=False) -> LatticeRun:
+             stop=None, progress=False, max_steps=MAX_STEPS) -> LatticeRun:
     """Integrate ``chain`` from ``state`` and store the strain at ``times``.
 
     Parameters
@@ -251,10 +267,22 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
         (attribute, default: at every snapshot and record time).
     progress : bool
         Show a progress bar over the landing times.
+    max_steps : int
+        Step budget, ``>= 1`` (default :data:`MAX_STEPS`, 1e8).  A fixed-step run whose
+        steps to the last time exceed it is refused before it starts (without ``stop``;
+        with ``stop`` it raises when the budget runs out); ``dop853`` raises once its
+        force evaluations exceed 12 per budgeted step.
 
     Returns
     -------
     LatticeRun
+
+    Raises
+    ------
+    IncompleteRunError
+        The run needs more than ``max_steps`` steps.
+    NonFiniteError
+        The state became NaN or infinite.
     """
     if not isinstance(chain, Chain):
         raise TypeError(f"`chain` must be a lattice.Chain, got {type(chain).__name__} "
@@ -267,6 +295,7 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
                         f"{check.show(stop)}")
     state.check_against(chain)
     times = _check_times(times)
+    max_steps = check.integer("max_steps", max_steps, 1, 2**62)
     integ = get_integrator(integrator, dt)
     if isinstance(integ, Auto):
         integ = integ.choose(chain)
@@ -306,8 +335,16 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
         interval = check.positive("stop.interval", interval)
         landings |= set(np.arange(interval, end, interval).tolist())
     landings = np.array(sorted(landings))
+    if step is not None and stop is None:
+        planned = _planned_steps(landings, step)
+        if planned > max_steps:
+            raise IncompleteRunError(
+                f"{integ.name} needs {planned} steps of dt = {step:.4g} to t = {end:.6g}, "
+                f"beyond the step budget `max_steps` = {max_steps}; raise `max_steps`, "
+                "shorten `times` or take a larger `dt`")
 
     sys = _System(chain, state)
+    sys.max_steps = max_steps
     if isinstance(integ, Composition):  # compile (or load) the kernels off the clock
         integ.steps(sys, 0.0, 0.0, 0)
     snap_set = set(times.tolist())
@@ -372,6 +409,14 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     )
 
 
+def _planned_steps(landings: np.ndarray, dt: float) -> int:
+    """Steps a fixed-step run takes from 0 through every landing time (as
+    :func:`_advance_checked` splits the intervals)."""
+    gaps = np.diff(np.concatenate([[0.0], landings]))
+    gaps = gaps[gaps > 0]
+    return int(np.sum(np.maximum(1, np.ceil(gaps / dt * (1 - 1e-12)))))
+
+
 def _advance_checked(integ, sys: _System, t0: float, t1: float, dt) -> tuple[int, int]:
     """Advance in chunks of at most CHECK_EVERY steps, checking finiteness after each."""
     if t1 <= t0:
@@ -386,6 +431,11 @@ def _advance_checked(integ, sys: _System, t0: float, t1: float, dt) -> tuple[int
     steps = fevals = 0
     while steps < n:
         chunk = min(CHECK_EVERY, n - steps)
+        if sys.steps_done + chunk > sys.max_steps:
+            raise IncompleteRunError(
+                f"{integ.name} stopped at t = {t0 + steps * h:.6g} before t = {t1:.6g}: "
+                f"the step budget `max_steps` = {sys.max_steps} is spent; raise "
+                "`max_steps`, shorten `times` or take a larger `dt`")
         s, e = integ.steps(sys, t0 + steps * h, h, chunk)
         steps, fevals = steps + s, fevals + e
         sys.steps_done += s

@@ -401,3 +401,43 @@ def test_lattice_source_compiles_without_warnings(path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         compile(path.read_text(), str(path), "exec")
+
+
+# -- the step budget ----------------------------------------------------------------------
+def test_step_budget_refuses_a_fixed_step_run_before_it_starts(sech_pulse):
+    chain = Chain(law=SMOOTH, sites=64, boundary="fixed")
+    state = sech_pulse(chain)
+    with pytest.raises(IncompleteRunError, match=r"needs 1000 steps .* `max_steps` = 999"):
+        simulate(chain, state, [0.5, 1.0], integrator="verlet", dt=1e-3, max_steps=999)
+    run = simulate(chain, state, [0.5, 1.0], integrator="verlet", dt=1e-3, max_steps=1000)
+    assert run.stats.steps == 1000
+
+
+def test_step_budget_with_a_stop_event_raises_when_spent(sech_pulse):
+    chain = Chain(law=SMOOTH, sites=64, boundary="fixed")
+
+    def never(t, strain):
+        return False
+
+    with pytest.raises(IncompleteRunError, match=r"the step budget `max_steps` = 300"):
+        simulate(chain, sech_pulse(chain), [1.0], integrator="verlet", dt=1e-3,
+                 stop=never, max_steps=300)
+
+
+def test_step_budget_stops_dop853(sech_pulse):
+    chain = Chain(law=SMOOTH, sites=32, boundary="fixed")
+    with pytest.raises(IncompleteRunError, match=r"dop853 exceeded the step budget"):
+        simulate(chain, sech_pulse(chain), [50.0], integrator="dop853", max_steps=5)
+
+
+@pytest.mark.parametrize("bad", [0, -3, 2.5, True, "10"])
+def test_step_budget_must_be_a_positive_integer(bad, sech_pulse):
+    chain = Chain(law=SMOOTH, sites=16, boundary="fixed")
+    with pytest.raises((TypeError, ValueError), match=r"`max_steps`"):
+        simulate(chain, sech_pulse(chain), [1.0], integrator="verlet", max_steps=bad)
+
+
+def test_default_step_budget_is_generous():
+    from lattice.simulate import MAX_STEPS
+
+    assert MAX_STEPS >= 10**8
