@@ -151,7 +151,7 @@ def run_case(case: Case) -> Outcome:
     times = np.linspace(t_end / SNAPSHOTS, t_end, SNAPSHOTS)
     integ = INTEGRATORS[case.integrator]()
     if isinstance(integ, Auto):
-        integ = integ.choose(chain)
+        integ = integ.choose(chain, state)
     h_omega, dt = math.nan, None
     if case.dt_factor is not None:
         dt = float(case.dt_factor * stability_bound(chain, state, case.integrator))

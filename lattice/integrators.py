@@ -43,6 +43,7 @@ __all__ = [
     "Yoshida4",
     "Yoshida6",
     "get_integrator",
+    "stays_smooth",
 ]
 
 
@@ -248,18 +249,84 @@ class DOP853(Integrator):
         return sol.t.size - 1, sol.nfev
 
 
+#: A contact can open within a run only if its compression ``d0 + y`` falls below the
+#: state's smallest by more than the state's wave size ``Delta`` (its strain range, or
+#: the extension one bead's kinetic energy reaches, whichever is larger): over the hard
+#: matrix's grid (p 0.2 ... 5, d0 1e-6 ... 1, amplitudes 1e-8 ... 1, up to 10 T_s) the
+#: strain never fell more than 0.58 Delta below its initial minimum (docs/lattice.md),
+#: so ``auto`` calls a state smooth when ``min(d0 + y) > OPEN_MARGIN * Delta``.
+OPEN_MARGIN = 1.0
+#: Below this exponent an opening contact's unbounded stiffness ``p x^(p-1)`` costs a
+#: high-order method its advantage and Verlet's small default step pays off; measured
+#: on the hard matrix's grid: Verlet is the cheaper choice at equal error where contacts
+#: open for p = 0.2 and 0.5, Blanes-Moan 4 for p = 0.9 and above (the threshold lies in
+#: between; 0.75 is its midpoint).
+SINGULAR_P = 0.75
+
+
+def _extension_reach(law, energy: float, limit: float) -> float:
+    """The extension ``s`` with ``W(-s) = energy``, bisected on ``[0, limit]``
+    (``limit`` if even ``W(-limit)`` is below the energy)."""
+    if energy <= 0.0:
+        return 0.0
+    if float(law.potential(np.array([-limit]))[0]) <= energy:
+        return limit
+    lo, hi = 0.0, limit
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if float(law.potential(np.array([-mid]))[0]) < energy else (lo, mid)
+    return hi
+
+
+def stays_smooth(chain, state) -> bool:
+    """Whether no contact can open along a run from ``state`` (the margin rule of
+    :data:`OPEN_MARGIN`); laws without contact loss: ``law.smooth``."""
+    from .laws import Hertz
+
+    law = chain.law
+    if not (isinstance(law, Hertz) and law.contact_loss):
+        return law.smooth
+    if law.delta0 <= 0.0 or state.piston_velocity != 0.0:
+        return False
+    y = state.strain(chain)
+    gap = law.delta0 + float(np.min(y))
+    if gap <= 0.0:
+        return False
+    kinetic = 0.5 * float(np.max(chain.mass * state.v**2, initial=0.0))
+    wave = max(float(np.ptp(y)), _extension_reach(law, kinetic, law.delta0))
+    return gap > OPEN_MARGIN * wave
+
+
 @dataclass(frozen=True, kw_only=True)
 class Auto(Integrator):
-    """Chooses a method for the chain (rule in :meth:`choose`, derived in the bench)."""
+    """Chooses a method by what the run needs (rule in :meth:`choose`, measured over the
+    hard matrix's grid in docs/lattice.md)."""
 
     name = "auto"
     dt: float | None = None
 
-    def choose(self, chain) -> Composition:
-        """Verlet where the force is not smooth (contacts that open, p < 1), where
-        high order buys nothing; Blanes-Moan 4 where it is."""
-        smooth = chain.law.smooth and chain.damping == 0.0
-        cls = BlanesMoan4 if smooth else Verlet
+    def choose(self, chain, state=None) -> Composition:
+        """The method a run needs (the rule measured in docs/lattice.md).
+
+        With ``state``: Blanes-Moan 4 where no contact can open along the run
+        (:func:`stays_smooth`), and also where one can but the exponent is
+        ``p >= SINGULAR_P`` (its default step is both cheaper per unit time and more
+        accurate than Verlet's); Verlet where a contact can open at ``p < SINGULAR_P``
+        and with damping (the dashpot sub-flow is second order).  Without ``state``,
+        from the law alone: Blanes-Moan 4 where ``law.smooth``, else Verlet.
+        """
+        if chain.damping != 0.0:
+            cls = Verlet
+        elif state is None:
+            cls = BlanesMoan4 if chain.law.smooth else Verlet
+        elif stays_smooth(chain, state):
+            cls = BlanesMoan4
+        else:
+            from .laws import Hertz
+
+            law = chain.law
+            singular = isinstance(law, Hertz) and law.contact_loss and law.p < SINGULAR_P
+            cls = Verlet if singular else BlanesMoan4
         return cls(dt=self.dt)
 
 

@@ -217,7 +217,7 @@ def stability_bound(chain: Chain, state: State, integrator="verlet") -> float:
     """The largest stable ``dt`` of a fixed-step integrator for this state."""
     integ = get_integrator(integrator)
     if isinstance(integ, Auto):
-        integ = integ.choose(chain)
+        integ = integ.choose(chain, state)
     return integ.max_dt(omega_max(chain, state)) if isinstance(integ, Composition) else math.inf
 
 
@@ -298,7 +298,7 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     max_steps = check.integer("max_steps", max_steps, 1, 2**62)
     integ = get_integrator(integrator, dt)
     if isinstance(integ, Auto):
-        integ = integ.choose(chain)
+        integ = integ.choose(chain, state)
     step = None
     if isinstance(integ, Composition):
         w = omega_max(chain, state)

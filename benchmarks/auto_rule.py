@@ -1,0 +1,146 @@
+r"""Measure ``auto``'s rule over the lattice hard matrix's grid (p x d0 x amplitude).
+
+For each case of ``hard_lattice_matrix`` (fixed chain, sech pulse, to ``min(10 t_s,
+40 tau)``) every fixed-step integrator runs at its default step; its error is the largest
+strain difference over the snapshots against a reference (Blanes-Moan 4 at 1/8 of its
+default step where the run stayed smooth, Verlet at 1/8 where a contact opened or came
+within half of ``d0`` of opening), divided by the amplitude.  The cost of integrator
+``j`` at auto's error ``e`` is estimated from its own run,
+
+.. math::
+
+    t_j(e) = t_j \max\big((e_j / e)^{1/k_j},\ s_j\big),
+
+with ``k_j`` its order where the run stayed smooth and 2 where it did not (every
+composition falls back to second order at an opening), and ``s_j`` its safety fraction
+(no step beyond the stability limit), and ``t_j`` the run's force evaluations (the
+cost of a step is its stages' force passes; the evaluation count is free of the
+machine's timing noise, which on millisecond runs of a shared machine exceeds 10x).
+The figure of merit is auto's cost over the fastest ``t_j(e_auto)``; the target is at
+most 1.5 on every case.
+
+Run from the repository root (prints a markdown table and the summary)::
+
+    python benchmarks/auto_rule.py [--quick] [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import hard_lattice_matrix as H  # noqa: E402
+
+from lattice import INTEGRATORS, simulate  # noqa: E402
+from lattice.integrators import Auto, Composition, stays_smooth  # noqa: E402
+from lattice.simulate import omega_max  # noqa: E402
+
+FIXED = [n for n, cls in INTEGRATORS.items() if issubclass(cls, Composition)]
+#: Auto's time over the fastest integrator's at the same error: the target.
+TARGET = 1.5
+
+
+def measure(p: float, d0: float, a: float) -> dict:
+    """One case: errors, times, auto's pick and its time ratio (see the module text)."""
+    chain, state = H.chain_and_state(p, d0, a)
+    t_end, _ = H.end_time(p, d0, a)
+    times = np.linspace(t_end / H.SNAPSHOTS, t_end, H.SNAPSHOTS)
+    row = {"p": p, "d0": d0, "a": a, "t_end": t_end}
+    try:
+        w = omega_max(chain, state)
+        probe = simulate(chain, state, times, integrator="verlet", record=t_end / 200)
+    except ValueError as exc:
+        return row | {"status": f"refused: {exc}"[:80]}
+    y0 = state.strain(chain)
+    dip = float(min(np.min(probe.record_strain), np.min(y0)) - np.min(y0))
+    gap = d0 + float(min(np.min(probe.record_strain), np.min(y0)))
+    smooth_run = d0 > 0 and gap >= 0.5 * d0
+    wave = float(np.ptp(y0))
+    row |= {"smooth_run": smooth_run, "dip_over_wave": -dip / wave if wave > 0 else 0.0,
+            "rule_smooth": stays_smooth(chain, state)}
+    ref_name, frac = ("blanes_moan4", 1 / 8) if smooth_run else ("verlet", 1 / 8)
+    ref_cls = INTEGRATORS[ref_name]
+    ref = simulate(chain, state, times, integrator=ref_cls(dt=ref_cls().default_dt(w) * frac))
+    scale = max(a, float(np.max(np.abs(ref.strain))))
+    res = {}
+    for name in FIXED:
+        run = simulate(chain, state, times, integrator=name)
+        cost = float(run.stats.force_evaluations)
+        err = float(np.max(np.abs(run.strain - ref.strain))) / scale
+        res[name] = (err, cost)
+    pick = Auto().choose(chain, state).name
+    e_auto, t_auto = res[pick]
+    costs = {}
+    for name, (err, cost) in res.items():
+        cls = INTEGRATORS[name]
+        k = cls.order if smooth_run else 2
+        if e_auto <= 0.0 or err <= 0.0:
+            costs[name] = cost * cls.safety if err <= e_auto else math.inf
+        else:
+            costs[name] = cost * max((err / e_auto) ** (1.0 / k), cls.safety)
+    fastest = min(costs, key=costs.get)
+    row |= {"status": "finished", "auto": pick, "auto_error": e_auto, "auto_cost": t_auto,
+            "fastest": fastest, "ratio": t_auto / costs[fastest],
+            "errors": {n: r[0] for n, r in res.items()},
+            "force_evaluations": {n: r[1] for n, r in res.items()}}
+    return row
+
+
+def table(rows: list[dict]) -> str:
+    lines = ["| p | d0 | a | smooth run | rule | auto | error | fastest at that error | "
+             "auto / fastest |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        if r.get("status") != "finished":
+            lines.append(f"| {r['p']:g} | {r['d0']:g} | {r['a']:g} | - | - | - | - | "
+                         f"{r['status']} | - |")
+            continue
+        lines.append(
+            f"| {r['p']:g} | {r['d0']:g} | {r['a']:g} | {'yes' if r['smooth_run'] else 'no'}"
+            f" | {'smooth' if r['rule_smooth'] else 'may open'} | {r['auto']} | "
+            f"{r['auto_error']:.2g} | {r['fastest']} | {r['ratio']:.2f} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="a 3 x 3 x 2 subset")
+    parser.add_argument("--json", type=Path, help="write the rows as JSON lines")
+    parser.add_argument("--d0", type=float, nargs="+", help="only these precompressions")
+    parser.add_argument("--p", type=float, nargs="+", help="only these exponents")
+    args = parser.parse_args(argv)
+    ps = (0.5, 1.5, 3.0) if args.quick else H.P_VALUES
+    d0s = (1e-3, 1e-2, 1.0) if args.quick else H.D0_VALUES
+    d0s = tuple(args.d0) if args.d0 else d0s
+    ps = tuple(args.p) if args.p else ps
+    amps = (1e-3, 1.0) if args.quick else H.AMPLITUDES
+    rows = []
+    for p in ps:
+        for d0 in d0s:
+            for a in amps:
+                rows.append(measure(p, d0, a))
+                print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
+    print(table(rows))
+    done = [r for r in rows if r.get("status") == "finished"]
+    worst = max(done, key=lambda r: r["ratio"])
+    over = [r for r in done if r["ratio"] > TARGET]
+    dips = max(r["dip_over_wave"] for r in done)
+    print(f"\n{len(done)} cases measured; worst auto / fastest = {worst['ratio']:.2f} "
+          f"(p = {worst['p']:g}, d0 = {worst['d0']:g}, a = {worst['a']:g}); "
+          f"{len(over)} above {TARGET}; largest dip below the initial minimum "
+          f"{dips:.2f} of the wave")
+    if args.json:
+        tmp = args.json.with_name(args.json.name + ".tmp")
+        tmp.write_text("".join(json.dumps(r) + "\n" for r in rows))
+        tmp.replace(args.json)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,174 @@
+"""Benchmarks of the power kernel's targets, as JSON lines (``benchmarks/run.py`` reduces
+them to ratios; ``python benchmarks/power.py [--quick]`` prints them).
+
+Every ratio divides two throughputs measured side by side in this process, in
+interleaved rounds (each round times every configuration once; the medians over the
+rounds are compared), so that load drift moves both sides alike:
+
+* ``power.verlet``: Verlet particle-steps per second at N = 4096 for p = 1.5 (the
+  ``x * sqrt(x)`` path), 1.37 and 0.7 (the kernel), and ``np.power`` evaluations per
+  second of p = 1.37 on an array of the same size;
+* ``power.integrators``: every fixed-step integrator, p = 1.37 against p = 1.5, at
+  N = 1e3 ... 1e6;
+* ``power.fv``: cell updates per second of ``godunov`` and ``wave_propagation`` on 2e4
+  cells (the paper's pulse, d0 = 0.01) at p = 1.5, 0.7 against p = 3 (``c = 2``, a
+  product).
+
+The machine's SIMD level decides what ``np.power`` costs (numpy's AVX-512 power is a
+vectorized routine, without it a scalar libm call per element): the record carries
+``avx512`` so that the ``>= 3x np.power`` target is applied only where it is defined.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from continuum import Flux, Sech, solve
+from continuum.fv.grid import Grid
+from lattice import Chain, Hertz, State
+from lattice.integrators import INTEGRATORS, Composition, get_integrator
+from lattice.simulate import _System
+
+FIXED = [n for n, cls in INTEGRATORS.items() if issubclass(cls, Composition)]
+VERLET_N = 4096
+GENERAL = (1.37, 0.7)
+SPECIAL = 1.5
+FV_CELLS = 20_000
+FV_GENERAL = (1.5, 0.7)
+FV_REFERENCE = 3.0
+
+
+def avx512() -> bool:
+    """Whether numpy dispatches its AVX-512 (SKX) loops on this machine."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as feats
+    except ImportError:  # numpy < 2
+        from numpy.core._multiarray_umath import __cpu_features__ as feats
+    return bool(feats.get("AVX512_SKX", False))
+
+
+def _rounds(work: dict, rounds: int) -> dict:
+    """Median of each work item's rate over interleaved rounds (an item returns the
+    units it did, or ``(units, seconds)`` when it times itself)."""
+    rates: dict = {k: [] for k in work}
+    for fn in work.values():  # warm-up: compile and fault in the pages
+        fn()
+    for _ in range(rounds):
+        for key, fn in work.items():
+            t0 = time.perf_counter()
+            done = fn()
+            units, sec = done if isinstance(done, tuple) else (done, time.perf_counter() - t0)
+            rates[key].append(units / sec)
+    return {k: float(np.median(v)) for k, v in rates.items()}
+
+
+def _sech_state(chain: Chain, a=0.01, b=0.3) -> State:
+    law = chain.law
+    n = chain.contacts.astype(float)
+    z = np.clip(b * (n - chain.sites / 4), -700, 700)
+    y0 = a / np.cosh(z)
+    phi = np.sqrt(law.p) * (law.delta0 + y0) ** ((law.p - 1) / 2)
+    return State.from_strain(chain, y0, phi * b * np.tanh(z) * y0)
+
+
+def _stepper(name: str, n: int, p: float, work: int = 400_000) -> Callable[[], float]:
+    chain = Chain(law=Hertz(p=p, delta0=0.01), sites=n, boundary="fixed")
+    sys = _System(chain, _sech_state(chain))
+    integ = get_integrator(name, dt=1e-3)
+    reps = max(1, work // (n * integ.stages))
+
+    def run() -> float:
+        integ.steps(sys, 0.0, 1e-3, reps)
+        return n * reps
+
+    return run
+
+
+def _np_power(n: int, p: float, work: int = 400_000) -> Callable[[], float]:
+    x = np.random.default_rng(0).uniform(1e-3, 2e-2, n)
+    out = np.empty(n)
+    reps = max(1, work // n)
+
+    def run() -> float:
+        for _ in range(reps):
+            np.power(x, p, out=out)
+        return n * reps
+
+    return run
+
+
+def bench_verlet(rounds: int) -> list[dict]:
+    work = {f"p{p:g}": _stepper("verlet", VERLET_N, p) for p in (SPECIAL, *GENERAL)}
+    work["np_power"] = _np_power(VERLET_N, GENERAL[0])
+    rates = _rounds(work, rounds)
+    return [{"bench": "power.verlet", "N": VERLET_N, "p": p,
+             "particle_steps_per_s": rates[f"p{p:g}"],
+             "special_p": SPECIAL, "special_per_s": rates[f"p{SPECIAL:g}"],
+             "np_power_per_s": rates["np_power"], "avx512": avx512()} for p in GENERAL]
+
+
+def bench_integrators(sizes: Sequence[int], rounds: int) -> list[dict]:
+    out = []
+    for n in sizes:
+        work = {}
+        for name in FIXED:
+            work[(name, SPECIAL)] = _stepper(name, n, SPECIAL)
+            work[(name, GENERAL[0])] = _stepper(name, n, GENERAL[0])
+        rates = _rounds(work, rounds)
+        for name in FIXED:
+            out.append({"bench": "power.integrators", "integrator": name, "N": n,
+                        "p": GENERAL[0], "per_s": rates[(name, GENERAL[0])],
+                        "special_per_s": rates[(name, SPECIAL)]})
+    return out
+
+
+def _fv(method: str, p: float, steps: int) -> Callable[[], tuple[float, float]]:
+    flux = Flux(p=p, delta0=0.01)
+    grid = Grid(cells=FV_CELLS, x_min=-100.0, x_max=140.0)
+    pulse = Sech(a=0.01, b=0.3)
+    probe = solve(flux, pulse, grid, [1.0], method=method)
+    t_end = steps / probe.stats.steps  # about `steps` steps
+
+    def run() -> tuple[float, float]:
+        stats = solve(flux, pulse, grid, [t_end], method=method).stats
+        return stats.steps * FV_CELLS, stats.wall_seconds  # the march, compile excluded
+
+    return run
+
+
+def bench_fv(rounds: int, steps: int) -> list[dict]:
+    out = []
+    for method in ("godunov", "wave_propagation"):
+        work = {p: _fv(method, p, steps) for p in (FV_REFERENCE, *FV_GENERAL)}
+        rates = _rounds(work, rounds)
+        out += [{"bench": "power.fv", "method": method, "cells": FV_CELLS, "p": p,
+                 "cell_updates_per_s": rates[p], "reference_p": FV_REFERENCE,
+                 "reference_per_s": rates[FV_REFERENCE]} for p in FV_GENERAL]
+    return out
+
+
+def run(quick: bool = False) -> list[dict]:
+    """Every record (``quick``: fewer rounds and sizes)."""
+    rounds = 3 if quick else 7
+    sizes = (1_000, 10_000) if quick else (1_000, 10_000, 100_000, 1_000_000)
+    return (bench_verlet(rounds) + bench_integrators(sizes, rounds)
+            + bench_fv(rounds, 20 if quick else 60))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Print the records as JSON lines; returns 0."""
+    ap = argparse.ArgumentParser(prog="python benchmarks/power.py", description=__doc__)
+    ap.add_argument("--quick", action="store_true", help="fewer rounds and sizes")
+    args = ap.parse_args(argv)
+    for record in run(quick=args.quick):
+        print(json.dumps(record), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
