@@ -197,3 +197,51 @@ def test_stability_bound_scales_with_integrator_limit(sech_pulse):
     assert stability_bound(chain, state, "yoshida6") == pytest.approx(
         bound * Yoshida6().stability / 2.0, rel=1e-9)
     assert stability_bound(chain, state, "dop853") == np.inf
+
+
+# -- auto by need: smoothness from the state ---------------------------------------------
+def _pulse(p, d0, a, b=0.2, sites=600):
+    from lattice import State
+
+    chain = Chain(law=Hertz(p=p, delta0=d0), sites=sites)
+    n = chain.contacts.astype(float)
+    z = b * (n - sites / 4)
+    y0 = a / np.cosh(z)
+    phi = np.sqrt(p) * (d0 + y0) ** ((p - 1) / 2)
+    return chain, State.from_strain(chain, y0, phi * b * np.tanh(z) * y0)
+
+
+@pytest.mark.parametrize(("p", "d0", "a", "expected"), [
+    (0.7, 0.02, 0.005, BlanesMoan4),   # smooth p < 1 chain: no contact can open
+    (0.5, 0.01, 1.0, Verlet),          # contacts open at p < SINGULAR_P
+    (0.2, 1e-3, 1.0, Verlet),
+    (1.5, 1e-6, 1.0, BlanesMoan4),     # contacts open, p >= SINGULAR_P
+    (1.5, 0.0, 0.01, BlanesMoan4),
+    (0.5, 0.0, 0.01, Verlet),
+])
+def test_auto_chooses_by_the_state(p, d0, a, expected):
+    chain, state = _pulse(p, d0, a)
+    assert type(Auto().choose(chain, state)) is expected
+
+
+def test_auto_margin_counts_the_kinetic_reach():
+    """A struck bead: no strain at all, yet its kinetic energy can open a contact."""
+    from lattice import State
+    from lattice.integrators import stays_smooth
+
+    chain = Chain(law=Hertz(p=1.5, delta0=0.01), sites=50)
+    calm = State.from_displacement(chain, np.zeros(50), np.zeros(50))
+    assert stays_smooth(chain, calm)
+    v = np.zeros(50)
+    v[25] = 1.0  # far more than W(-d0) = d0^2.5 * 0.6 in kinetic energy
+    assert not stays_smooth(chain, State.from_displacement(chain, np.zeros(50), v))
+    v[25] = 1e-6
+    assert stays_smooth(chain, State.from_displacement(chain, np.zeros(50), v))
+
+
+def test_simulate_auto_uses_the_state(sech_pulse):
+    chain, state = _pulse(0.7, 0.02, 0.005, sites=120)
+    from lattice import simulate
+
+    run = simulate(chain, state, [1.0])
+    assert run.stats.integrator == "blanes_moan4"
