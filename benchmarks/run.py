@@ -43,6 +43,7 @@ MODULES = (
     ("continuum", "continuum.bench", []),
     ("fv", "continuum.fv.bench", []),
     ("sweep", "compare.sweeps.bench", []),
+    ("power", "benchmarks.power", []),
 )
 
 
@@ -229,12 +230,52 @@ def _fv_ratios(records: Iterable[dict]) -> list[Ratio]:
         ours, rest = r["ratio"].split("_vs_", 1)
         theirs, p = rest.rsplit("_p", 1)
         value = _num(r["speedup"])
-        target = Target(low=float(r["target"]))
+        target = Target(low=FV_TARGETS.get(r["ratio"], float(r["target"])))
         note = "" if math.isfinite(value) else "1e-3 not reached"
         if not target.met(value) and ours in KNOWN_MISSES:
             note = "; ".join(filter(None, [note, KNOWN_MISSES[ours]]))
         out.append(Ratio(name=f"fv.{ours}_vs_{theirs_label.get(theirs, theirs)}.p{p}",
                          value=value, target=target, tolerance=FV_TOLERANCE, note=note))
+    return out
+
+
+#: targets raised above what the bench records carry (the power kernel's issue)
+FV_TARGETS = {"wave_propagation_vs_clawpack_fortran_burgers_p3": 2.0}
+
+#: the power kernel: general p against the special exponents, side by side
+POWER_VS_SPECIAL = Target(low=0.8)  # Verlet, N = 4096, p = 1.37 and 0.7 vs p = 1.5
+POWER_VS_NP_POWER = Target(low=3.0)  # only where np.power is a scalar call (no AVX-512)
+POWER_INTEGRATORS = Target(low=1 / 1.5)  # every integrator, N = 1e3 .. 1e6: within 1.5x
+POWER_FV = Target(low=0.7)  # godunov, wave_propagation at 2e4 cells vs their p = 3
+
+
+def _power_ratios(records: Iterable[dict]) -> list[Ratio]:
+    """The power kernel's targets (``benchmarks/power.py``)."""
+    out = []
+    for r in records:
+        kind, p = r["bench"], r["p"]
+        if kind == "power.verlet":
+            n = int(r["N"])
+            out.append(Ratio(name=f"power.verlet_vs_p{r['special_p']:g}.p{p:g}.N{n}",
+                             value=_num(r["particle_steps_per_s"]) / _num(r["special_per_s"]),
+                             target=POWER_VS_SPECIAL))
+            simd = bool(r.get("avx512"))
+            out.append(Ratio(
+                name=f"power.verlet_vs_np_power.p{p:g}.N{n}",
+                value=_num(r["particle_steps_per_s"]) / _num(r["np_power_per_s"]),
+                target=None if simd else POWER_VS_NP_POWER, better="higher",
+                note="AVX-512: numpy's power is vectorized, the 3x target is for machines "
+                     "without it" if simd else ""))
+        elif kind == "power.integrators":
+            out.append(Ratio(
+                name=f"power.{r['integrator']}_vs_p1.5.p{p:g}.N{int(r['N'])}",
+                value=_num(r["per_s"]) / _num(r["special_per_s"]), target=POWER_INTEGRATORS,
+                tolerance=LARGE_N_TOLERANCE if int(r["N"]) >= LARGE_N else TOLERANCE))
+        elif kind == "power.fv":
+            out.append(Ratio(
+                name=f"power.fv.{r['method']}.p{p:g}_vs_p{r['reference_p']:g}",
+                value=_num(r["cell_updates_per_s"]) / _num(r["reference_per_s"]),
+                target=POWER_FV, note=f"{r['cells']} cells"))
     return out
 
 
@@ -270,6 +311,7 @@ REDUCERS: dict[str, Callable[[list[dict]], list[Ratio]]] = {
     "continuum": _continuum_ratios,
     "fv": _fv_ratios,
     "sweep": _sweep_ratios,
+    "power": _power_ratios,
 }
 
 

@@ -231,3 +231,33 @@ def test_main_writes_json_reports_regressions_and_returns_zero(tmp_path, monkeyp
 def test_loaded_compares_the_one_minute_load_with_the_cores():
     assert run.loaded([2.5, 1.0, 1.0], [1.0, 1.0, 1.0], nproc=2)
     assert not run.loaded([1.9, 3.0, 3.0], [2.0, 3.0, 3.0], nproc=2)
+
+
+def _power_records(avx512: bool):
+    return [
+        {"bench": "power.verlet", "N": 4096, "p": 1.37, "particle_steps_per_s": 80.0,
+         "special_p": 1.5, "special_per_s": 100.0, "np_power_per_s": 20.0, "avx512": avx512},
+        {"bench": "power.integrators", "integrator": "yoshida4", "N": 1000, "p": 1.37,
+         "per_s": 60.0, "special_per_s": 100.0},
+        {"bench": "power.fv", "method": "godunov", "cells": 20000, "p": 0.7,
+         "cell_updates_per_s": 69.0, "reference_p": 3.0, "reference_per_s": 100.0},
+    ]
+
+
+@pytest.mark.parametrize("avx512", [False, True])
+def test_reduce_power_kernel_targets(avx512):
+    ratios = by_name(run.reduce_records({"power": _power_records(avx512)}))
+    special = ratios["power.verlet_vs_p1.5.p1.37.N4096"]
+    assert special.value == pytest.approx(0.8) and special.target.met(special.value)
+    vs_np = ratios["power.verlet_vs_np_power.p1.37.N4096"]
+    assert vs_np.value == pytest.approx(4.0)
+    assert (vs_np.target is None) == avx512  # the 3x bar only where np.power is scalar
+    integ = ratios["power.yoshida4_vs_p1.5.p1.37.N1000"]
+    assert integ.value == pytest.approx(0.6) and not integ.target.met(integ.value)
+    fv = ratios["power.fv.godunov.p0.7_vs_p3"]
+    assert fv.value == pytest.approx(0.69) and not fv.target.met(fv.value)
+
+
+def test_wave_propagation_vs_fortran_target_is_two():
+    ratios = by_name(run.reduce_records(synthetic_records()))
+    assert ratios["fv.wave_propagation_vs_clawpack_fortran.p3"].target.text() == ">= 2"
