@@ -3,7 +3,9 @@ them to ratios; ``python benchmarks/power.py [--quick]`` prints them).
 
 Every ratio divides two throughputs measured side by side in this process, in
 interleaved rounds (each round times every configuration once; the medians over the
-rounds are compared), so that load drift moves both sides alike:
+rounds are compared), so that load drift moves both sides alike.  Times are this
+process's CPU seconds (``time.process_time``), not wall seconds: on a shared machine a
+descheduled process would otherwise count its neighbours' work.
 
 * ``power.verlet``: Verlet particle-steps per second at N = 4096 for p = 1.5 (the
   ``x * sqrt(x)`` path), 1.37 and 0.7 (the kernel), and ``np.power`` evaluations per
@@ -54,16 +56,15 @@ def avx512() -> bool:
 
 def _rounds(work: dict, rounds: int) -> dict:
     """Median of each work item's rate over interleaved rounds (an item returns the
-    units it did, or ``(units, seconds)`` when it times itself)."""
+    units it did)."""
     rates: dict = {k: [] for k in work}
     for fn in work.values():  # warm-up: compile and fault in the pages
         fn()
     for _ in range(rounds):
         for key, fn in work.items():
-            t0 = time.perf_counter()
-            done = fn()
-            units, sec = done if isinstance(done, tuple) else (done, time.perf_counter() - t0)
-            rates[key].append(units / sec)
+            t0 = time.process_time()
+            units = fn()
+            rates[key].append(units / (time.process_time() - t0))
     return {k: float(np.median(v)) for k, v in rates.items()}
 
 
@@ -127,16 +128,15 @@ def bench_integrators(sizes: Sequence[int], rounds: int) -> list[dict]:
     return out
 
 
-def _fv(method: str, p: float, steps: int) -> Callable[[], tuple[float, float]]:
+def _fv(method: str, p: float, steps: int) -> Callable[[], float]:
     flux = Flux(p=p, delta0=0.01)
     grid = Grid(cells=FV_CELLS, x_min=-100.0, x_max=140.0)
     pulse = Sech(a=0.01, b=0.3)
     probe = solve(flux, pulse, grid, [1.0], method=method)
     t_end = steps / probe.stats.steps  # about `steps` steps
 
-    def run() -> tuple[float, float]:
-        stats = solve(flux, pulse, grid, [t_end], method=method).stats
-        return stats.steps * FV_CELLS, stats.wall_seconds  # the march, compile excluded
+    def run() -> float:
+        return solve(flux, pulse, grid, [t_end], method=method).stats.steps * FV_CELLS
 
     return run
 
