@@ -6,12 +6,11 @@ text, tables, figures), rendered twice: ``report.md`` links ``figures/*.png``,
 ``report.html`` embeds the same PNGs as base64 and loads nothing from outside. Sections
 without data are left out.
 
-Atomicity (:func:`compare._io.write_folder`): every file is written into a hidden
-staging folder beside ``out``; only when all files are complete are they moved into
-``out`` one ``os.replace`` each (same file system), ``report.html`` and ``report.md``
-last. A failure or interrupt at any point leaves ``out`` as it was (files already moved
-are put back) and removes the staging folder. Files of an earlier report that the new
-one does not write are left in place.
+Atomicity (:func:`compare._io.write_folder`): the whole folder is built in a hidden
+staging folder beside ``out``, then swapped with ``out`` in one atomic exchange of names.
+A failure, an interrupt or a SIGKILL at any point leaves ``out`` as it was, complete;
+after the swap ``out`` holds exactly the new report (files of an earlier report that
+the new one does not write are gone).
 """
 
 from __future__ import annotations
@@ -176,14 +175,16 @@ def _png(fig) -> bytes:
 
 # --- staging: all files complete before any is moved into place --------------------------
 
-def _write_all(out, blocks: list, images: dict, files: dict, title: str) -> list[Path]:
+def _write_all(out, blocks: list, images: dict, files: dict, title: str,
+               keep: Sequence[str] = ()) -> list[Path]:
     """Write ``files`` (relative path -> str, bytes or a writer ``f(path)``), the figures
-    and the two pages into ``out``, all or nothing, the pages last (:data:`LAST`; see
+    and the two pages into ``out``, all or nothing, the pages last (:data:`LAST`), the
+    entries ``keep`` of the previous folder carried over (see
     :func:`compare._io.write_folder`)."""
     files = {**{f"figures/{name}": data for name, data in images.items()}, **files,
              "report.html": render_html(blocks, images, title),
              "report.md": render_markdown(blocks)}
-    return write_folder(out, files, last=LAST)
+    return write_folder(out, files, last=LAST, keep=keep)
 
 
 # --- the reports ------------------------------------------------------------------------
@@ -339,4 +340,4 @@ def write_reproduce_report(sections: Sequence, table: Sequence[dict], out) -> li
     files["shock_times.json"] = json.dumps(_plain({"table": list(table),
                                                    "versions": run_versions}),
                                            indent=2, allow_nan=False) + "\n"
-    return _write_all(out, blocks, images, files, "hertzshock reproduce")
+    return _write_all(out, blocks, images, files, "hertzshock reproduce", keep=("sweeps",))

@@ -175,7 +175,8 @@ class SweepResult:
             blocks.append(Text(f"The first {len(shown)} of {len(rows)} points; all of them "
                                "are in summary.csv."))
         blocks += _dict_table("Versions", manifest["versions"], ("package", "version"))
-        return _write_all(out, blocks, images, files, f"hertzshock sweep: {self.sweep.name}")
+        return _write_all(out, blocks, images, files, f"hertzshock sweep: {self.sweep.name}",
+                          keep=("records",))
 
 
 def _record(point, payload) -> dict:

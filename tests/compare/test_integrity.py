@@ -55,22 +55,6 @@ def leftovers(folder: Path) -> list[str]:
     return [str(p.relative_to(folder)) for p in folder.rglob(".*")]
 
 
-class Interrupt:
-    """A stand-in for ``os.replace`` that raises on its ``k``-th call into ``folder``."""
-
-    def __init__(self, k: int, folder: Path, error=KeyboardInterrupt):
-        self.k, self.folder, self.error, self.calls = k, folder.resolve(), error, 0
-        self.real = os.replace
-
-    def __call__(self, src, dst):
-        if Path(dst).resolve().is_relative_to(self.folder) and self.calls >= 0:
-            self.calls += 1
-            if self.calls == self.k:
-                self.calls = -1  # once: the rollback's own renames go through
-                raise self.error("interrupted while moving")
-        return self.real(src, dst)
-
-
 # -- atomic_path -------------------------------------------------------------------------
 def test_atomic_path_interrupted_keeps_the_previous_file_and_no_temporary(tmp_path):
     target = tmp_path / "data.json"
@@ -134,18 +118,54 @@ def test_write_folder_writer_failing_halfway_changes_nothing(tmp_path, error, pr
     assert leftovers(tmp_path) == []
 
 
-@pytest.mark.parametrize("k", range(1, len(NEW) + 1))
+@pytest.mark.parametrize("stage", ["writing", "linking", "swapping"])
 @pytest.mark.parametrize("previous", [False, True])
-def test_write_folder_interrupted_while_moving_restores_the_previous(tmp_path, monkeypatch,
-                                                                   k, previous):
+def test_write_folder_interrupted_before_the_swap_keeps_the_previous(tmp_path, monkeypatch,
+                                                                     stage, previous):
     out = tmp_path / "out"
     before = _previous(out) if previous else {}
-    monkeypatch.setattr(_io.os, "replace", Interrupt(k, out))
+    (out / "records").mkdir(parents=True, exist_ok=True)
+    (out / "records" / "r.json").write_text("{}")
+    before = snapshot(out)
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt(f"interrupted while {stage}")
+
+    target = {"writing": (Path, "write_bytes"), "linking": (_io, "_link_tree"),
+              "swapping": (_io, "_swap")}[stage]
+    monkeypatch.setattr(*target, interrupt)
     with pytest.raises(KeyboardInterrupt):
-        _io.write_folder(out, NEW, last=("report.md",))
+        _io.write_folder(out, NEW, last=("report.md",), keep=("records",))
     assert snapshot(out) == before
-    assert out.exists() == previous
     assert leftovers(tmp_path) == []
+
+
+def test_write_folder_replaces_the_previous_contents_and_keeps_what_is_asked(tmp_path):
+    out = tmp_path / "out"
+    _previous(out)
+    (out / "records").mkdir()
+    (out / "records" / "r.json").write_text("{}")
+    _io.write_folder(out, NEW, last=("report.md",), keep=("records",))
+    expected = {k: v.encode() if isinstance(v, str) else v for k, v in NEW.items()}
+    assert snapshot(out) == {**expected, "records/r.json": b"{}"}  # only_old.txt is gone
+    assert leftovers(tmp_path) == []
+
+
+def test_write_folder_removes_the_staging_folders_of_dead_writers(tmp_path):
+    out = tmp_path / "out"
+    dead = tmp_path / ".out.staging-999999999-abc"  # no such PID
+    (dead / "figures").mkdir(parents=True)
+    (dead / "report.md").write_text("half")
+    _io.write_folder(out, NEW, last=("report.md",))
+    assert leftovers(tmp_path) == []
+
+
+def test_write_folder_refuses_a_folder_it_did_not_write(tmp_path):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "thesis.tex").write_text("precious")
+    with pytest.raises(ValueError, match=r"`out` = .*thesis\.tex"):
+        _io.write_folder(tmp_path / "mine", NEW)
+    assert (tmp_path / "mine" / "thesis.tex").read_text() == "precious"
 
 
 # -- write_report and the CLI -------------------------------------------------------------
@@ -210,10 +230,14 @@ def test_report_figure_interrupted_on_the_second_figure(result, complete, tmp_pa
     assert leftovers(tmp_path) == []
 
 
-def test_report_interrupted_while_moving_keeps_the_previous(result, complete, tmp_path,
-                                                            monkeypatch):
+def test_report_interrupted_while_swapping_keeps_the_previous(result, complete, tmp_path,
+                                                              monkeypatch):
     out, before = _copy(complete, tmp_path, True)
-    monkeypatch.setattr(_io.os, "replace", Interrupt(3, out))
+
+    def interrupt(stage, target):
+        raise KeyboardInterrupt("interrupted while swapping")
+
+    monkeypatch.setattr(_io, "_swap", interrupt)
     with pytest.raises(KeyboardInterrupt):
         report.write_report(result, out)
     assert snapshot(out) == before
