@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import importlib
 import json
 import os
@@ -43,6 +44,9 @@ def _one_line_errors():
 
 def _out(path) -> Path:
     """The output folder, checked before any work: a folder, or one that can be created."""
+    if not str(path).strip():
+        raise ValueError(f"`--out` = {str(path)!r} is not allowed; allowed: a folder name "
+                         "(an empty one would write into the current folder)")
     out = Path(path)
     probe = out
     while not probe.exists() and probe != probe.parent:
@@ -52,6 +56,31 @@ def _out(path) -> Path:
         raise ValueError(f"`--out` = {str(path)!r}: {str(probe)!r} is {why}; allowed: a "
                          "writable folder (created if missing)")
     return out
+
+
+def _locked(args):
+    """The lock of ``--out`` for this command (one writer per folder; ``--wait``)."""
+    from ._io import lock_folder
+
+    return lock_folder(_out(args.out), wait=args.wait)
+
+
+def _budget(scene, args):
+    """``scene`` with the budgets of ``--max-memory`` / ``--max-steps`` put in [limits]."""
+    changes = {f"limits.{k}": v for k, v in (("max_memory", args.max_memory),
+                                              ("max_steps", args.max_steps)) if v is not None}
+    return scene.replace(**changes) if changes else scene
+
+
+def _replacing(out: Path) -> str:
+    return " (replacing its previous contents)" if out.is_dir() and any(out.iterdir()) else ""
+
+
+def _dumps(obj, indent=2) -> str:
+    """Strict JSON (NaN as null, infinities as strings, as in scores.json)."""
+    from ._io import plain
+
+    return json.dumps(plain(obj), indent=indent, allow_nan=False, default=str)
 
 
 def _methods(args) -> int:
@@ -77,46 +106,58 @@ def _methods(args) -> int:
 
 
 def _run(args) -> int:
+    from .cost import estimate
     from .plan import plan
     from .run import run
     from .scene import Scene
 
-    scene = Scene.load(args.scene)
+    scene = _budget(Scene.load(args.scene), args)
     if args.dry_run:
-        points = scene.points()
-        lines = [line for pt in points for line in plan(pt).describe()]
+        lines = []
+        for pt in scene.points():
+            pl = plan(pt)
+            lines += [*pl.describe(), estimate(pl).describe()]
         print(json.dumps(lines, indent=2) if args.json else "\n".join(lines))
         return 0
     if scene.is_sweep:
         raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock sweep` (or "
                          "--dry-run to see its points)")
     out = _out(args.out)
-    result = run(scene)
-    paths = result.write(out)
+    with _locked(args):
+        plan(scene)  # refused (budget, geometry) before the run starts
+        result = run(scene)
+        replacing = _replacing(out)
+        paths = result.write(out)
     summary = {"scene": scene.name, "written": [str(p) for p in paths],
                "shock": None if result.shock is None else {
                    "predicted": result.shock.predicted, **result.shock.numerical},
                "seconds": result.timings.get("total")}
-    print(json.dumps(summary, indent=2) if args.json else
-          f"{scene.name}: wrote {len(paths)} files to {args.out}")
+    print(_dumps(summary) if args.json else
+          f"{scene.name}: wrote {len(paths)} files to {args.out}{replacing}")
     return 0
 
 
 def _reproduce(args) -> int:
     from .reproduce import reproduce
 
-    paths = reproduce(_out(args.out), quick=args.quick, progress=not args.json,
-                      workers=args.workers)
+    with _locked(args):
+        paths = reproduce(_out(args.out), quick=args.quick, progress=not args.json,
+                          workers=args.workers)
     print(json.dumps([str(p) for p in paths]) if args.json else
           f"wrote {len(paths)} files to {args.out}")
     return 0
 
 
 def _study(args) -> int:
+    out = _out(args.out)
+    with _locked(args):
+        return _study_locked(args, out)
+
+
+def _study_locked(args, out) -> int:
     from . import study_report
     from .studies import converge, work_precision
 
-    out = _out(args.out)
     if args.command == "converge":
         result = converge(args.scene, methods=args.methods, levels=args.levels)
         paths = study_report.write_convergence(result, out,
@@ -148,6 +189,8 @@ def _sweep(args) -> int:
     from .sweeps import Sweep, SweepInterrupted, run_sweep
 
     sweep = Sweep.load(args.sweep)
+    if args.max_memory is not None or args.max_steps is not None:
+        sweep = dataclasses.replace(sweep, base=_budget(sweep.base, args))
     if args.dry_run:
         points = [{"point": pt.index, "key": pt.key[:16], **pt.values} for pt in sweep.points()]
         print(json.dumps(points, indent=2) if args.json else
@@ -156,14 +199,15 @@ def _sweep(args) -> int:
                         for pt in points))
         return 0
     try:
-        result = run_sweep(sweep, _out(args.out), workers=args.workers,
-                           scheduler=args.scheduler, retry_failed=args.retry_failed,
-                           progress=not args.json)
+        with _locked(args):
+            result = run_sweep(sweep, _out(args.out), workers=args.workers,
+                               scheduler=args.scheduler, retry_failed=args.retry_failed,
+                               progress=not args.json)
     except SweepInterrupted as exc:
         print(f"hertzshock: {exc}", file=sys.stderr)
         return 130
     summary = {k: v for k, v in result.manifest().items() if k != "versions"}
-    print(json.dumps(summary, indent=2) if args.json else
+    print(_dumps(summary) if args.json else
           f"{sweep.name}: {result.stored} of {result.unique} points stored in {args.out} "
           f"({result.computed} computed, {result.reused} reused, {result.failed} failed; "
           f"{result.seconds:.1f} s on {result.executor})")
@@ -175,6 +219,36 @@ def _sweep(args) -> int:
     return 0
 
 
+def _size(text):
+    from .cost import parse_size
+
+    try:
+        return parse_size(text, "--max-memory")
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _steps(text):
+    try:
+        value = float(text)
+    except ValueError:
+        value = None
+    if value is None or not value >= 1 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: a number of "
+                                         "steps >= 1 (e.g. 1e9)")
+    return int(value)
+
+
+def _writer_options(ap, budgets=False):
+    ap.add_argument("--wait", action="store_true",
+                    help="wait for another process writing the same --out (default: refuse)")
+    if budgets:
+        ap.add_argument("--max-memory", type=_size, default=None, metavar="SIZE",
+                        help='memory budget, e.g. "8GiB" (default: [limits] or 4 GiB)')
+        ap.add_argument("--max-steps", type=_steps, default=None, metavar="N",
+                        help="lattice step budget (default: [limits] or 1e8)")
+
+
 def parser() -> argparse.ArgumentParser:
     ap = _Parser(prog="hertzshock", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -184,12 +258,14 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--workers", type=_positive_int, default=1,
                    help="processes for the sweeps of Figs 3-4 (default: 1, this process)")
     r.add_argument("--json", action="store_true")
+    _writer_options(r)
     r.set_defaults(func=_reproduce)
     s = sub.add_parser("run", help="run a scene (a TOML file or a built-in name)")
     s.add_argument("scene")
     s.add_argument("--out", default="out", help="output folder (default: out)")
     s.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
     s.add_argument("--json", action="store_true")
+    _writer_options(s, budgets=True)
     s.set_defaults(func=_run)
     for name, levels, text in (("converge", 4, "convergence study of a scene's methods"),
                                ("work-precision", 5, "work-precision charts of a scene")):
@@ -200,6 +276,7 @@ def parser() -> argparse.ArgumentParser:
                        help=f"resolutions per series, ratio 2 (default: {levels})")
         c.add_argument("--out", default="out", help="output folder (default: out)")
         c.add_argument("--json", action="store_true")
+        _writer_options(c)
         if name == "work-precision":
             c.add_argument("--repeats", type=int, default=3,
                            help="runs per resolution, minimum time kept (default: 3)")
@@ -218,6 +295,7 @@ def parser() -> argparse.ArgumentParser:
                    help="compute again the points stored as failed")
     w.add_argument("--dry-run", action="store_true", help="list the points, run nothing")
     w.add_argument("--json", action="store_true")
+    _writer_options(w, budgets=True)
     w.set_defaults(func=_sweep)
     m = sub.add_parser("methods", help="list the registered methods")
     m.add_argument("--json", action="store_true")

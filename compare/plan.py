@@ -182,8 +182,12 @@ def plan(scene: Scene) -> Plan:
                                "or a finite-volume method there")
         if not snapshots:
             skipped[method] = ((), "no [outputs] profile_times: nothing to compare")
-    return Plan(scene=scene, prediction=needs_ts, t_s=t_s, degenerate=degenerate,
+    pl = Plan(scene=scene, prediction=needs_ts, t_s=t_s, degenerate=degenerate,
                 reason=reason, lattice=lattice, lattice_end=end, snapshot_times=snapshots,
                 record=record, stop_at_shock=stop_at_shock, continuum=continuum,
                 skipped=skipped, scores=tuple(out["scores"]) if continuum else (),
                 sites=sites, center=center)
+    from .cost import check  # over its budget (or off the chain): refused before any run
+
+    check(pl)
+    return pl

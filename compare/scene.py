@@ -179,6 +179,19 @@ def _masses(v):
                      "[1.0, 2.0])")
 
 
+def _size(v):
+    from .cost import parse_size
+
+    return parse_size(v)
+
+
+def _steps(v):
+    if isinstance(v, bool) or not isinstance(v, int | float) or not (
+            math.isfinite(v) and v >= 1):
+        raise ValueError("a number of steps >= 1")
+    return int(v)
+
+
 #: table -> key -> (check, default).  The one description of a scene file.
 SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
     "": {"name": (_string, "scene"), "description": (_string, "")},
@@ -204,6 +217,9 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
                 "resolution": (_number(0, 1e6, lo_open=True), 0.5),
                 "theta": (_optional(_number(0, 1, lo_open=True, hi_open=True)), None),
                 "scores": (_names("scores"), ())},
+    # budgets checked before running (compare.cost; defaults there): bytes or "4 GiB"
+    "limits": {"max_memory": (_optional(_size), None),
+               "max_steps": (_optional(_steps), None)},
 }
 LATTICE_SOLVER = {"integrator": (_string, "auto"),
                   "dt": (_optional(_number(0, 1e3, lo_open=True)), None)}
@@ -226,6 +242,7 @@ class Scene:
     solvers: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
     sweep: dict = field(default_factory=dict)
+    limits: dict = field(default_factory=dict)
     source: str = "<dict>"
 
     # -- construction ----------------------------------------------------------------
@@ -271,7 +288,7 @@ class Scene:
             raise SceneError(f"{source}: `{key}` = {top[key]!r} is not allowed; allowed: "
                              f"a table [{key}]")
         out = {"source": source, **_table(source, "", top, SCENE_SCHEMA[""])}
-        for table in ("material", "initial", "chain", "effects", "outputs", "sweep"):
+        for table in ("material", "initial", "chain", "effects", "outputs", "sweep", "limits"):
             out[table] = _table(source, table, data.get(table, {}), SCENE_SCHEMA[table])
         solvers = data.get("solvers", {"lattice": {}})
         allowed = ["lattice", *names("solvers")]
@@ -376,9 +393,9 @@ class Scene:
         """The resolved scene as TOML (every default made explicit)."""
         d = self.to_dict()
         lines = [f"name = {_toml(d['name'])}", f"description = {_toml(d['description'])}"]
-        for table in ("material", "initial", "chain", "effects", "outputs", "sweep"):
+        for table in ("material", "initial", "chain", "effects", "outputs", "sweep", "limits"):
             items = [f"{k} = {_toml(v)}" for k, v in d[table].items() if v is not None]
-            if items or table != "sweep":
+            if items or table not in ("sweep", "limits"):
                 lines += [f"\n[{table}]", *items]
         if not d["solvers"]:  # no solver at all, not the default lattice
             lines.append("\n[solvers]")

@@ -23,7 +23,7 @@ from .integrators import Auto, Composition, get_integrator
 from .laws import HERTZ_CLIPPED, Hertz
 from .state import State
 
-__all__ = ["LatticeRun", "RunStats", "simulate", "stability_bound"]
+__all__ = ["LatticeRun", "RunStats", "simulate", "stability_bound", "time_step"]
 
 #: Steps between two finiteness checks of a fixed-step run.
 CHECK_EVERY = 4096
@@ -195,11 +195,12 @@ def _reach_strain(law, energy: float) -> float:
     if energy <= 0:
         return 0.0
     lo, hi = 0.0, 1.0
-    while law.potential(np.array([hi]))[0] < energy and hi < 1e12:
-        hi *= 2.0
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if law.potential(np.array([mid]))[0] < energy else (lo, mid)
+    with np.errstate(over="ignore"):  # an energy beyond every strain: hi ends near 1e300
+        while law.potential(np.array([hi]))[0] < energy and hi < 1e300:
+            hi *= 2.0
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if law.potential(np.array([mid]))[0] < energy else (lo, mid)
     return hi
 
 
@@ -214,7 +215,7 @@ def omega_max(chain: Chain, state: State) -> float:
         y = y[x >= min(STIFFNESS_FLOOR, STIFFNESS_FLOOR_REL * float(np.max(x, initial=0.0)))]
     vmax = max(float(np.max(np.abs(state.v))), state.piston_velocity)
     mmax = float(np.max(chain.mass))
-    reach = _reach_strain(law, 0.5 * mmax * vmax**2)
+    reach = _reach_strain(law, 0.5 * mmax * vmax * vmax)  # inf, not OverflowError
     probe = np.concatenate([y, [float(np.max(y, initial=0.0)) + reach]])
     k = law.max_stiffness(probe)
     return 2.0 * math.sqrt(k / float(np.min(chain.mass))) if math.isfinite(k) else math.inf
@@ -226,6 +227,61 @@ def stability_bound(chain: Chain, state: State, integrator="verlet") -> float:
     if isinstance(integ, Auto):
         integ = integ.choose(chain)
     return integ.max_dt(omega_max(chain, state)) if isinstance(integ, Composition) else math.inf
+
+
+def _fixed_step(integ, chain: Chain, state: State) -> float | None:
+    """The step a fixed-step ``integ`` takes from ``state`` (None for adaptive ones):
+    its ``dt``, or its safety fraction of the stability limit, kept within the dashpot's
+    ``damping * dt <= 0.5``; a ``dt`` beyond either limit is a ``ValueError``."""
+    if not isinstance(integ, Composition):
+        return None
+    w = omega_max(chain, state)
+    if not math.isfinite(w):
+        raise ValueError(
+            f"no stable `dt` exists for this state: omega_max = {w} (the stiffness "
+            "F'(y) is unbounded at a strain of the state or its reach, e.g. p < 1 "
+            "with a compression that underflows); allowed: a state whose compressions "
+            "are normal floats, or add precompression `delta0` > 0")
+    limit = integ.max_dt(w)
+    step = integ.dt
+    if step is None:  # the default: within both limits, never refused by them
+        step = integ.default_dt(w)
+        if chain.damping > 0:
+            step = min(step, 0.5 / chain.damping)
+    if step > limit:
+        raise ValueError(
+            f"`dt` = {step!r} is beyond the stability limit {limit:.4g} of "
+            f"{integ.name!r} for this state (h*omega_max < {integ.stability:.4g}, "
+            f"omega_max = {w:.4g}); allowed: 0 < dt <= {limit:.4g}"
+        )
+    if chain.damping * step > 0.5:
+        raise ValueError(
+            f"`dt` = {step!r} with `damping` = {chain.damping!r}: the dashpot sub-step "
+            f"needs damping*dt <= 0.5; allowed: dt <= {0.5 / chain.damping:.4g}"
+        )
+    return step
+
+
+def time_step(chain: Chain, state: State, integrator="auto", dt=None) -> tuple[str, float | None]:
+    """The integrator :func:`simulate` runs and the step it takes from ``state``.
+
+    The same rule as :func:`simulate` (``"auto"`` resolved, the default step within the
+    stability and dashpot limits), without running anything: for cost estimates.
+
+    Returns
+    -------
+    (str, float or None)
+        The integrator's name and its step (None for an adaptive integrator).
+
+    Raises
+    ------
+    ValueError
+        When :func:`simulate` would refuse the step.
+    """
+    integ = get_integrator(integrator, dt)
+    if isinstance(integ, Auto):
+        integ = integ.choose(chain)
+    return integ.name, _fixed_step(integ, chain, state)
 
 
 def _check_times(times) -> np.ndarray:
@@ -293,28 +349,7 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     integ = get_integrator(integrator, dt)
     if isinstance(integ, Auto):
         integ = integ.choose(chain)
-    step = None
-    if isinstance(integ, Composition):
-        w = omega_max(chain, state)
-        if not math.isfinite(w):
-            raise ValueError(
-                f"no stable `dt` exists for this state: omega_max = {w} (the stiffness "
-                "F'(y) is unbounded at a strain of the state or its reach, e.g. p < 1 "
-                "with a compression that underflows); allowed: a state whose compressions "
-                "are normal floats, or add precompression `delta0` > 0")
-        limit = integ.max_dt(w)
-        step = integ.dt if integ.dt is not None else integ.default_dt(w)
-        if step > limit:
-            raise ValueError(
-                f"`dt` = {step!r} is beyond the stability limit {limit:.4g} of "
-                f"{integ.name!r} for this state (h*omega_max < {integ.stability:.4g}, "
-                f"omega_max = {w:.4g}); allowed: 0 < dt <= {limit:.4g}"
-            )
-        if chain.damping * step > 0.5:
-            raise ValueError(
-                f"`dt` = {step!r} with `damping` = {chain.damping!r}: the dashpot sub-step "
-                f"needs damping*dt <= 0.5; allowed: dt <= {0.5 / chain.damping:.4g}"
-            )
+    step = _fixed_step(integ, chain, state)
 
     end = float(times[-1])
     landings = {float(t) for t in times}

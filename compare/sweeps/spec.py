@@ -145,7 +145,7 @@ def point_key(scene: Scene) -> str:
     """The content key of a point: a hash of everything in the scene that changes its result
     (the resolved physics, solvers and outputs; not its name, description or source)."""
     d = scene.to_dict()
-    for k in ("name", "description"):
+    for k in ("name", "description", "limits"):  # budgets do not change a result
         d.pop(k, None)
     text = json.dumps({"record_version": RECORD_VERSION, "scene": d}, sort_keys=True,
                       separators=(",", ":"))

@@ -1,0 +1,337 @@
+"""What a plan will cost, estimated before anything runs, and the budgets it must fit.
+
+:func:`estimate` turns a :class:`~compare.plan.Plan` into lattice steps, force
+evaluations, continuum cells, the size of the space-time record, the peak memory and a
+wall-time guess; :func:`check` refuses a plan over its :class:`Limits` with a
+:class:`BudgetError`, one line naming the key that drives the cost.
+:func:`compare.plan.plan` calls :func:`check` on every plan, so a scene that cannot
+finish is refused in milliseconds, before any array of its size exists.
+
+The lattice step is the one :func:`lattice.simulate` takes (:func:`lattice.time_step`:
+the integrator's safety fraction of its stability limit ``h omega_max``, or the scene's
+``dt``), computed on the real initial state when the chain has at most
+:data:`EXACT_SITES` beads and from the pulse's peak strain otherwise.  The wall time is
+``force evaluations x (contacts x per-contact cost + per-evaluation cost)``, the two
+costs measured once on the development machine (:data:`CALIBRATION`, see
+``docs/robustness.md``): a guess within a factor of a few, printed by ``--dry-run``,
+never used to refuse.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from .scene import SceneError
+
+__all__ = ["CALIBRATION", "DEFAULT_LIMITS", "BudgetError", "Cost", "Limits", "check",
+           "estimate", "parse_size"]
+
+#: Chains up to this many beads get their step from the real initial state (a few MB).
+EXACT_SITES = 1_000_000
+#: Seconds per (force evaluation x contact) and per force evaluation, measured with
+#: Verlet on 200-20000 beads (Intel Xeon @ 2.00GHz, 2 cores, shared): the compiled
+#: kernel (integer and half-integer p up to 16) and numpy's power (any other p).
+CALIBRATION = {"compiled": (35e-9, 0.5e-6), "general": (55e-9, 40e-6),
+               "continuum_cell_step": 50e-9}
+_BYTES = 8  # float64
+_UNITS = {"": 1, "b": 1, "kb": 10**3, "mb": 10**6, "gb": 10**9, "tb": 10**12,
+          "kib": 2**10, "mib": 2**20, "gib": 2**30, "tib": 2**40}
+
+
+class BudgetError(SceneError):
+    """A plan over its budget: the message names the driving key and the estimate."""
+
+
+def parse_size(value, name: str = "max_memory") -> int:
+    """Bytes from a number of bytes or a string such as ``"4 GiB"`` or ``"500MB"``."""
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        size = float(value)
+    elif isinstance(value, str) and (m := re.fullmatch(r"\s*([0-9.eE+]+)\s*([A-Za-z]*)\s*",
+                                                       value)) and m.group(2).lower() in _UNITS:
+        try:
+            size = float(m.group(1)) * _UNITS[m.group(2).lower()]
+        except ValueError:
+            size = math.nan
+    else:
+        size = math.nan
+    if not (math.isfinite(size) and size >= 1):
+        raise ValueError(f"`{name}` = {value!r} is not allowed; allowed: a size in bytes "
+                         "> 0, a number or a string like \"4 GiB\" or \"500 MB\"")
+    return int(size)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Limits:
+    """The budgets of one run.
+
+    Attributes
+    ----------
+    max_memory : int
+        Bytes the run may hold at once (arrays of the chain, its snapshots and record,
+        the continuum fields, twice over for the report's copies).
+    max_steps : int
+        Lattice time steps.
+    """
+
+    max_memory: int = 4 * 2**30
+    max_steps: int = 100_000_000
+
+
+#: The defaults: 4 GiB, 10^8 lattice steps (minutes to hours on one core).
+DEFAULT_LIMITS = Limits()
+
+
+@dataclass(frozen=True, kw_only=True)
+class Cost:
+    """The estimated cost of a plan (see the module docstring).
+
+    Attributes
+    ----------
+    beads, contacts : int
+    integrator : str or None
+        The lattice integrator (None: no lattice run).
+    dt : float or None
+        Its step (None: adaptive or no lattice).
+    steps, force_evaluations : float
+        Lattice steps (at least one per stored time) and force evaluations (floats: an
+        impossible request is a number, not an overflow).
+    snapshots, record_rows : int
+        Stored profiles and rows of the space-time record.
+    record_bytes : float
+        Size of the space-time record.
+    cells : float
+        Continuum cells over every method.
+    memory_bytes : float
+        Peak memory of the run.
+    seconds : float
+        Wall-time guess (lattice and continuum).
+    drivers : dict
+        Cost -> the scene key that drives it (``"steps"``, ``"memory"``).
+    """
+
+    beads: int = 0
+    contacts: int = 0
+    integrator: str | None = None
+    dt: float | None = None
+    steps: float = 0.0
+    force_evaluations: float = 0.0
+    snapshots: int = 0
+    record_rows: float = 0.0
+    record_bytes: float = 0.0
+    cells: float = 0.0
+    memory_bytes: float = 0.0
+    seconds: float = 0.0
+    drivers: dict | None = None
+
+    def describe(self) -> str:
+        """One line for ``--dry-run``."""
+        parts = [f"{self.beads} beads"]
+        if self.integrator is not None:
+            dt = "adaptive" if self.dt is None else f"dt = {self.dt:.3g}"
+            parts += [f"{self.integrator} {dt}", f"{self.steps:.3g} steps",
+                      f"{self.force_evaluations:.3g} force evaluations"]
+        if self.record_rows:
+            parts.append(f"record {self.record_rows:.3g} rows ({_size(self.record_bytes)})")
+        if self.cells:
+            parts.append(f"{self.cells:.3g} continuum cells")
+        parts += [f"memory {_size(self.memory_bytes)}", f"about {_seconds(self.seconds)}"]
+        return "cost: " + ", ".join(parts) + " (estimated before running)"
+
+
+def _size(n: float) -> str:
+    for unit, scale in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if n >= scale:
+            return f"{n / scale:.3g} {unit}"
+    return f"{n:.0f} B"
+
+
+def _seconds(s: float) -> str:
+    if s < 60:
+        return f"{s:.2g} s"
+    if s < 3 * 3600:
+        return f"{s / 60:.3g} min"
+    if s < 3 * 86400:
+        return f"{s / 3600:.3g} h"
+    return f"{s / 86400:.3g} days"
+
+
+def _end_key(pl) -> str:
+    out = pl.scene.outputs
+    if pl.stop_at_shock or (out["shock_time"] is True and not pl.snapshot_times):
+        return f"[outputs] shock_time = true (a search to {pl.lattice_end:.3g})"
+    return f"[outputs] profile_times (up to t = {pl.lattice_end:.3g})"
+
+
+def _sites_key(pl) -> str:
+    sites = pl.scene.chain["sites"]
+    if sites == "auto":
+        return f"[chain] sites = \"auto\" ({pl.sites} beads, set by {_end_key(pl)})"
+    return f"[chain] sites = {sites}"
+
+
+def _stiffness_key(pl, omega_from_mass: float) -> str:
+    s, fx = pl.scene, pl.scene.effects
+    lattice = s.solvers.get("lattice", {})
+    if lattice.get("dt") is not None:
+        return f"[solvers.lattice] dt = {lattice['dt']!r}"
+    if fx["masses"] is not None and omega_from_mass > 10:
+        return f"[effects] masses = {list(fx['masses'])!r}"
+    if fx["striker"] is not None:
+        return f"[effects] striker velocity = {fx['striker']['velocity']!r}"
+    return (f"[material] p = {s.p:g} with [initial] a = {s.initial['a']:g}, delta0 = "
+            f"{s.delta0:g} (stiffness p (delta0 + y)^(p-1))")
+
+
+def _lattice_step(pl):
+    """(integrator name, its step, force evaluations per step) for the plan's chain."""
+    import numpy as np
+
+    from lattice import INTEGRATORS, Chain, Hertz, State, time_step
+
+    s = pl.scene
+    opts = s.solvers.get("lattice", {"integrator": "auto", "dt": None})
+    fx = s.effects
+    if pl.sites <= EXACT_SITES:
+        from .bridge import lattice_setup
+
+        with np.errstate(over="ignore", invalid="ignore", under="ignore"):
+            chain, state = lattice_setup(s, pl)
+    else:  # the peak strain on a short chain with the same law, masses and effects
+        law = Hertz(p=s.p, delta0=s.delta0, contact_loss=fx["contact_loss"])
+        masses = None if fx["masses"] is None else np.resize(np.array(fx["masses"]), 64)
+        chain = Chain(law=law, sites=64, boundary="fixed", masses=masses,
+                      damping=fx["damping"])
+        y0 = np.zeros(65)
+        y0[32] = s.initial["a"]
+        state = (State.striker(chain, fx["striker"]["velocity"], 0) if fx["striker"]
+                 else State.from_strain(chain, y0))
+    with np.errstate(over="ignore", invalid="ignore"):
+        name, dt = time_step(chain, state, opts["integrator"], opts["dt"])
+    cls = INTEGRATORS[name]
+    stages = len(cls.a) if dt is not None else 12  # DOP853: 12 stages a step
+    return name, dt, stages, float(np.min(chain.mass))
+
+
+def estimate(pl) -> Cost:
+    """The :class:`Cost` of the plan ``pl`` (nothing is run; milliseconds).
+
+    Raises
+    ------
+    BudgetError
+        When no step size exists (the stability limit is not a finite number).
+    """
+    s = pl.scene
+    beads = int(pl.sites)
+    contacts = beads + 1
+    memory = 0.0
+    drivers = {}
+    name = dt = None
+    steps = fevals = seconds = 0.0
+    rows = 0.0
+    snaps = len(pl.snapshot_times)
+    # memory first: its refusal must come before any array of the chain's size exists
+    state_bytes = 12.0 * contacts * _BYTES  # u, v, y, f, masses, work arrays
+    snap_bytes = snaps * (2 * contacts) * _BYTES
+    if pl.record:
+        rows = math.floor(pl.lattice_end / pl.record) + 1
+    record_bytes = rows * contacts * _BYTES
+    cells, cell_steps = 0.0, 0.0
+    for method, times in pl.continuum.items():
+        per_site = s.solvers[method].get("cells_per_site") or (
+            1 if method in ("characteristics", "lax_oleinik") else 4)
+        n = per_site * contacts
+        cells += n
+        memory += 3.0 * n * len(times) * _BYTES + 8.0 * n * _BYTES
+        if method not in ("characteristics", "lax_oleinik"):
+            cell_steps += n * (max(times) / (s.eps / per_site)) * 4  # CFL ~ 1/2, speed ~ 2
+    memory += state_bytes + 2.0 * (snap_bytes + record_bytes)  # the report copies them
+    biggest = max((("record", 2.0 * record_bytes), ("snapshots", 2.0 * snap_bytes),
+                   ("chain", state_bytes)), key=lambda kv: kv[1])[0]
+    drivers["memory"] = {
+        "record": f"[outputs] resolution = {s.outputs['resolution']:g} (a record of "
+                  f"{rows:.3g} rows x {contacts} contacts)",
+        "snapshots": f"[outputs] profile_times ({snaps} profiles x {contacts} contacts)",
+        "chain": _sites_key(pl)}[biggest]
+    if memory < 3.0 * cells * _BYTES * 2 and cells:
+        drivers["memory"] = "[solvers.<method>] cells_per_site (the continuum grids)"
+    cost = Cost(beads=beads, contacts=contacts, snapshots=snaps, record_rows=rows,
+                record_bytes=record_bytes, cells=cells, memory_bytes=memory,
+                drivers=drivers)
+    if not pl.lattice:
+        return cost
+    name, dt, stages, m_min = _lattice_step(pl)
+    landings = snaps + rows
+    if dt is None:  # adaptive: about one step per 1/omega, a rough count
+        steps = max(pl.lattice_end, float(landings))
+    elif dt <= 0 or not math.isfinite(dt):
+        raise BudgetError(f"{s.source}: no lattice step exists: dt = {dt!r} "
+                          f"({_stiffness_key(pl, 1 / math.sqrt(m_min))})")
+    else:
+        steps = max(pl.lattice_end / dt, float(landings))
+    fevals = steps * stages
+    from lattice._kernels import P_GENERAL, exponent_mode
+
+    per_contact, per_eval = CALIBRATION[
+        "general" if exponent_mode(s.p)[0] == P_GENERAL else "compiled"]
+    seconds = fevals * (contacts * per_contact + per_eval)
+    seconds += cell_steps * CALIBRATION["continuum_cell_step"]
+    drivers["steps"] = (f"dt = {dt:.3g}" if dt is not None else "adaptive steps") + (
+        f" set by {_stiffness_key(pl, 1 / math.sqrt(m_min))}, over {_end_key(pl)}")
+    return Cost(beads=beads, contacts=contacts, integrator=name, dt=dt, steps=steps,
+                force_evaluations=fevals, snapshots=snaps, record_rows=rows,
+                record_bytes=record_bytes, cells=cells, memory_bytes=memory,
+                seconds=seconds, drivers=drivers)
+
+
+def limits_of(scene) -> Limits:
+    """The scene's ``[limits]`` table as :class:`Limits` (defaults where absent)."""
+    table = getattr(scene, "limits", None) or {}
+    return Limits(max_memory=table.get("max_memory") or DEFAULT_LIMITS.max_memory,
+                  max_steps=table.get("max_steps") or DEFAULT_LIMITS.max_steps)
+
+
+def check(pl, limits: Limits | None = None) -> Cost:
+    """The plan's :class:`Cost`, or a :class:`BudgetError` when it is over ``limits``
+    (default: the scene's ``[limits]``); also refuses a pulse that is not on the chain."""
+    s = pl.scene
+    limits = limits_of(s) if limits is None else limits
+    _check_geometry(pl)
+    cost = estimate(pl)
+    if cost.memory_bytes > limits.max_memory:
+        raise BudgetError(f"{s.source}: needs about {_size(cost.memory_bytes)} of memory, "
+                          f"over the budget {_size(limits.max_memory)}: driven by "
+                          f"{cost.drivers['memory']}; allowed: raise [limits] max_memory "
+                          "(or --max-memory), or ask for less")
+    if cost.steps > limits.max_steps:
+        raise BudgetError(f"{s.source}: needs about {cost.steps:.3g} lattice steps, over "
+                          f"the budget {limits.max_steps:.3g}: {cost.drivers['steps']}; "
+                          "allowed: raise [limits] max_steps (or --max-steps), or ask for "
+                          "less")
+    return cost
+
+
+def _check_geometry(pl) -> None:
+    """The pulse must lie on the chain (else every score compares zeros) and be wider
+    than a bead (else the continuum it is compared with does not describe it)."""
+    s = pl.scene
+    if not pl.lattice or s.effects["striker"] or s.effects["piston"]:
+        return
+    b, eps = s.initial["b"], s.eps
+    if b * eps > 1.0:
+        raise SceneError(f"{s.source}: the pulse is narrower than a bead: [initial] b = "
+                         f"{b:g} gives a half-width 1/b = {1 / b:.3g} < eps = {eps:g} (the "
+                         "bead spacing in X), where the quasi-continuum does not describe "
+                         "the chain; allowed: b * eps <= 1")
+    if s.initial["profile"] != "sech":
+        return
+    length = pl.sites * s.eps
+    if not 0.0 <= pl.center <= length:
+        key = ("[initial] center = " + f"{s.initial['center']:g}"
+               if s.initial["center"] is not None else
+               f"[chain] sites = {s.chain['sites']} (the automatic centre is "
+               f"{pl.center:g})")
+        raise SceneError(f"{s.source}: the pulse (centre X = {pl.center:g}) is not on the "
+                         f"chain (X from 0 to {length:g}): {key}; allowed: a centre "
+                         f"inside the chain, or more sites")
