@@ -309,11 +309,6 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from continuum.errors import ContinuumError
-    from lattice.errors import LatticeError
-
-    from .sweeps import SweepFailed
-
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = parser()
     command, rest = (argv[0], argv[1:]) if argv else ("", [])  # none: argparse says so
@@ -331,9 +326,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, TypeError) as exc:
         print(f"hertzshock: error: {exc}", file=sys.stderr)
         return 2
-    except (LatticeError, ContinuumError, SweepFailed) as exc:
-        print(f"hertzshock: run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
-        return 1
     except OSError as exc:  # an output folder or file that cannot be written
         where = f": {exc.filename}" if exc.filename else ""
         print(f"hertzshock: error: {exc.strerror or exc}{where}", file=sys.stderr)
@@ -341,6 +333,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("hertzshock: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:
+        # imported only here: a refused input must not wait for the numerical libraries
+        from continuum.errors import ContinuumError
+        from lattice.errors import LatticeError
+
+        from .sweeps import SweepFailed
+
+        if not isinstance(exc, LatticeError | ContinuumError | SweepFailed):
+            raise
+        print(f"hertzshock: run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

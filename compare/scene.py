@@ -12,17 +12,85 @@ time written ``"0.5 Ts"``.  Lengths in ``[initial]`` are continuum lengths ``X =
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 import tomllib
 from dataclasses import asdict, dataclass, field
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec", "builtin_scenes"]
+__all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec",
+           "builtin_scenes", "parse_toml", "read_input"]
+
+#: Largest scene or sweep file read, in bytes (the built-in scenes are about 1 KB).
+MAX_FILE_BYTES = 1 << 20
+#: Deepest nesting of arrays and inline tables in a scene or sweep file.
+MAX_NESTING = 32
 
 
 class SceneError(ValueError):
     """A scene file that cannot be used; the message names file, key, value, allowed."""
+
+
+_KINDS = {stat.S_IFDIR: "a folder", stat.S_IFIFO: "a named pipe", stat.S_IFCHR:
+          "a character device", stat.S_IFBLK: "a block device", stat.S_IFSOCK: "a socket"}
+
+
+def read_input(path, what: str = "scene", hint: str = "") -> str:
+    """The text of a scene or sweep file: a regular file (no device, pipe or folder) of
+    at most :data:`MAX_FILE_BYTES`, UTF-8; anything else is a :class:`SceneError`
+    naming the file.  Opened without blocking, so a named pipe is refused, not waited on."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read the {what} file ({exc.strerror}){hint}"
+                         ) from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            kind = _KINDS.get(stat.S_IFMT(info.st_mode), "not a regular file")
+            raise SceneError(f"{path}: the {what} file is {kind}; allowed: a regular TOML "
+                             "file")
+        if info.st_size > MAX_FILE_BYTES:
+            raise SceneError(f"{path}: the {what} file has {info.st_size} bytes; allowed: "
+                             f"at most {MAX_FILE_BYTES} bytes (1 MiB)")
+        data = os.read(fd, MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read the {what} file ({exc.strerror})") from None
+    finally:
+        os.close(fd)
+    if len(data) > MAX_FILE_BYTES:  # grew while read
+        raise SceneError(f"{path}: the {what} file has more than {MAX_FILE_BYTES} bytes; "
+                         "allowed: at most 1 MiB")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SceneError(f"{path}: not valid TOML: not UTF-8 text (byte "
+                         f"{data[exc.start]:#04x} at offset {exc.start})") from None
+
+
+#: Strings and comments, skipped when counting the nesting of brackets.
+_SKIP = re.compile(r'"""[\s\S]*?"""|\'\'\'[\s\S]*?\'\'\'|"(?:\\.|[^"\\\n])*"|\'[^\'\n]*\'|#[^\n]*')
+
+
+def parse_toml(text: str, source: str) -> dict:
+    """``tomllib.loads`` with the nesting of arrays and inline tables bounded
+    (:data:`MAX_NESTING`): a :class:`SceneError` naming ``source``, never a RecursionError."""
+    depth = deepest = 0
+    for ch in re.sub(r"[^\[\]{}]", "", _SKIP.sub("", text)):
+        depth = depth + 1 if ch in "[{" else depth - 1
+        deepest = max(deepest, depth)
+    if deepest > MAX_NESTING:
+        raise SceneError(f"{source}: not valid here: arrays or inline tables nested "
+                         f"{deepest} deep; allowed: at most {MAX_NESTING}")
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SceneError(f"{source}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise SceneError(f"{source}: not valid here: nested too deep; allowed: at most "
+                         f"{MAX_NESTING} levels") from None
 
 
 # -- value checks: each returns the cleaned value or raises ValueError(allowed) --------
@@ -182,7 +250,11 @@ def _masses(v):
 def _size(v):
     from .cost import parse_size
 
-    return parse_size(v)
+    try:
+        return parse_size(v)
+    except ValueError:
+        raise ValueError('a size in bytes >= 1: a number, or a string like "4 GiB" or '
+                         '"500 MB"') from None
 
 
 def _steps(v):
@@ -253,23 +325,12 @@ class Scene:
         if not p.exists() and str(path) in builtin_scenes():
             text = resources.files("compare.scenes").joinpath(f"{path}.toml").read_text()
             return cls.from_toml(text, source=f"builtin:{path}")
-        try:
-            text = p.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise SceneError(f"{path}: cannot read the scene file ({exc.strerror}); "
-                             f"built-in scenes: {', '.join(builtin_scenes())}") from None
-        except UnicodeDecodeError as exc:
-            raise SceneError(f"{path}: not valid TOML: not UTF-8 text (byte "
-                             f"{exc.object[exc.start]:#04x} at offset {exc.start})") from None
+        text = read_input(path, "scene", f"; built-in scenes: {', '.join(builtin_scenes())}")
         return cls.from_toml(text, source=str(path))
 
     @classmethod
     def from_toml(cls, text: str, source: str = "<string>") -> Scene:
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise SceneError(f"{source}: not valid TOML: {exc}") from None
-        return cls.from_dict(data, source=source)
+        return cls.from_dict(parse_toml(text, source), source=source)
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "<dict>") -> Scene:

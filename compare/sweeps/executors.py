@@ -17,13 +17,22 @@ point keeps running after the sweep returns.
   workers comes back as ``KilledWorker`` and is recorded as failed.
 
 Workers ignore SIGINT: Ctrl-C reaches the client, which stops them and keeps what is stored.
+No orphans: every pool worker (and every Dask worker process of a LocalCluster) watches
+the sweep's process and exits within :data:`WATCH_SECONDS` of its death, SIGKILL
+included (:func:`watch_parent`: a pidfd, else polling, plus the kernel's parent-death
+signal); the fork server and the resource tracker then exit on their own, their pipes
+closed.
 """
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import logging
 import os
+import select
 import signal
+import threading
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -31,7 +40,8 @@ from dataclasses import dataclass
 
 from .compute import compute
 
-__all__ = ["MAX_ATTEMPTS", "Dask", "Pool", "Serial", "Task", "make_executor"]
+__all__ = ["MAX_ATTEMPTS", "WATCH_SECONDS", "Dask", "Pool", "Serial", "Task", "make_executor",
+           "watch_parent"]
 
 #: How many times a point whose worker died is started before it is recorded as failed.
 MAX_ATTEMPTS = 3
@@ -81,8 +91,53 @@ class Serial:
             yield task.key, compute(task.toml, task.label)
 
 
-def _ignore_sigint():
+#: How often a worker without a pidfd checks that the sweep's process is alive (seconds).
+WATCH_SECONDS = 0.5
+_PR_SET_PDEATHSIG = 1
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def watch_parent(pid: int) -> None:
+    """End this process when the process ``pid`` (the sweep's) ends, however it ends.
+
+    The kernel's parent-death signal (SIGKILL when the direct parent exits: the sweep
+    itself, or the fork server) and a daemon thread that waits on a pidfd of ``pid``
+    (or, without pidfds, checks it every :data:`WATCH_SECONDS`) and calls ``os._exit``.
+    """
+    with contextlib.suppress(OSError, AttributeError):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    if not _alive(pid):
+        os._exit(1)
+
+    def wait():
+        try:
+            fd = os.pidfd_open(pid)
+        except (OSError, AttributeError):
+            fd = None
+        while True:
+            if fd is not None:
+                select.select([fd], [], [])  # readable once the process has exited
+                os._exit(1)
+            threading.Event().wait(WATCH_SECONDS)
+            if not _alive(pid):
+                os._exit(1)
+
+    threading.Thread(target=wait, name="hertzshock-watch-parent", daemon=True).start()
+
+
+def _worker_init(parent: int):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    watch_parent(parent)
 
 
 class _Env:
@@ -140,7 +195,8 @@ class Pool:
         attempts: dict[str, int] = {}
         while pending:
             executor = ProcessPoolExecutor(self.workers, mp_context=self._context(),
-                                           initializer=_ignore_sigint)
+                                           initializer=_worker_init,
+                                           initargs=(os.getpid(),))
             running: dict = {}
             broken = False
             try:
@@ -175,6 +231,18 @@ class Pool:
                         pending.appendleft(task)
 
 
+def _watch_plugin(pid: int):
+    """A Dask worker plugin running :func:`watch_parent` in every worker process (also
+    those restarted later)."""
+    from distributed import WorkerPlugin
+
+    class WatchParent(WorkerPlugin):
+        def setup(self, worker):
+            watch_parent(pid)
+
+    return WatchParent()
+
+
 class Dask:
     """Dask distributed: ``scheduler`` is ``"local"`` (start a LocalCluster of ``workers``
     processes, one thread each) or the address of a running scheduler; its workers must
@@ -207,7 +275,10 @@ class Dask:
                                        processes=True, silence_logs=logging.ERROR,
                                        scheduler_kwargs={"dashboard": False,
                                                          "dashboard_address": ":0"})
-            return Client(cluster), cluster
+            client = Client(cluster)
+            # a LocalCluster's worker processes end with this one (SIGKILL included)
+            client.register_plugin(_watch_plugin(os.getpid()), name="hertzshock-watch-parent")
+            return client, cluster
         try:
             return Client(self.scheduler, timeout=self.timeout), None
         except (OSError, TimeoutError) as exc:

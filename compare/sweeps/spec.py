@@ -29,11 +29,10 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..scene import SCENE_SCHEMA, Scene, SceneError, builtin_scenes
+from ..scene import SCENE_SCHEMA, Scene, SceneError, builtin_scenes, parse_toml, read_input
 
 __all__ = ["Point", "Sweep", "axis_values", "point_key"]
 
@@ -135,10 +134,7 @@ def _check_axis_key(source, axis):
 
 
 def _parse(text: str, source: str) -> dict:
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SceneError(f"{source}: not valid TOML: {exc}") from None
+    return parse_toml(text, source)
 
 
 def point_key(scene: Scene) -> str:
@@ -187,10 +183,7 @@ class Sweep:
         p = Path(path)
         if not p.exists() and str(path) in builtin_scenes():
             return cls.from_scene(Scene.load(str(path)))
-        try:
-            text = p.read_text()
-        except OSError as exc:
-            raise SceneError(f"{path}: cannot read the sweep file ({exc.strerror})") from None
+        text = read_input(path, "sweep")
         data = _parse(text, str(path))
         if "axes" not in data and "sweep" in data:
             return cls.from_scene(Scene.from_dict(data, source=str(path)))

@@ -29,6 +29,7 @@ from ..profiles import Profile, Sech, Step, _domain
 __all__ = ["ShockPrediction", "shock_time"]
 
 _GRID = 2049
+_LOG_MAX = math.log(np.finfo(float).max)  # 709.78
 _REACH = 40.0  # default search half-width, in profile widths
 
 
@@ -188,14 +189,15 @@ def _sech(flux: Flux, prof: Sech, theta, dom) -> ShockPrediction:
     if tail and not math.isfinite(z_hi):
         return ShockPrediction(time=0.0, degenerate=True, theta=theta,
                                reason=_TAIL + "; pass `theta` or `domain`")
-    if not math.isfinite(z_hi):
-        z_hi = _REACH + (math.log(2.0 * a / d0) if d0 > 0.0 else 0.0)
+    if not math.isfinite(z_hi):  # past the point where the pulse is small against d0
+        z_hi = _REACH + (max(0.0, math.log(2.0 * a / d0)) if d0 > 0.0 else 0.0)
     e = 0.5 * (p - 3.0)
 
-    def neg_h(z):
-        z = np.asarray(z, dtype=float)
+    def neg_h(z):  # -log h(z), h = tanh(z) sech(z) (d0 + a sech z)^e: in logs, since
+        z = np.asarray(z, dtype=float)  # h under- or overflows at large |e|
         s = Sech._sech(z)
-        return -np.tanh(z) * s * np.power(d0 + a * s, e)
+        with np.errstate(divide="ignore"):
+            return -(np.log(np.tanh(z)) + np.log(s) + e * np.log(d0 + a * s))
 
     z = np.linspace(z_lo, z_hi, _GRID)
     k = int(np.argmin(neg_h(z)))
@@ -207,7 +209,14 @@ def _sech(flux: Flux, prof: Sech, theta, dom) -> ShockPrediction:
         he = -float(neg_h(edge))
         if he > hs:
             zs, hs = float(edge), he
-    slope = -abs(p - 1.0) * math.sqrt(p) * a * b * 0.5 * hs
+    log_slope = math.log(abs(p - 1.0) * math.sqrt(p) * a * b * 0.5) + hs  # log |slope|
+    if log_slope < -_LOG_MAX:
+        raise ValueError(
+            f"`p` = {p:g}, `delta0` = {d0:g}, `a` = {a:g}, `b` = {b:g}: the predicted "
+            f"T_s = 10^{-log_slope / math.log(10):.1f} overflows a float (the slope "
+            "f''(Y0) Y0' underflows); allowed: parameters with T_s < 1e308 (a larger `a` "
+            "or `delta0` for this `p`)")
+    slope = -math.exp(min(log_slope, _LOG_MAX))
     x0 = prof.center + side * zs / b
     reason = None
     if tail:

@@ -177,6 +177,12 @@ def bad_value(table: str, key: str):
         return st.one_of(st.sampled_from(["free", "open", "Fixed"]), st.integers())
     if key == "cells_per_site":
         return st.one_of(st.integers(max_value=0), floats(1, 8), NOT_FINITE, st.text(max_size=3))
+    if key == "max_memory":
+        return st.one_of(st.integers(max_value=0), floats(-1e6, 0.99), NOT_FINITE,
+                         st.booleans(), st.sampled_from(["lots", "-1 GiB", "", "4 XB", "GiB"]))
+    if key == "max_steps":
+        return st.one_of(st.integers(max_value=0), floats(-1e6, 0.99), NOT_FINITE,
+                         st.booleans(), st.text(max_size=3))
     raise KeyError((table, key))
 
 
