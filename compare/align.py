@@ -99,6 +99,13 @@ class Aligned:
                                  f"{(t.size, n.size)}, got {a.shape}")
         if not np.all(np.isfinite(lat)):
             raise ValueError("`lattice` has non-finite values; allowed: finite strains")
+        if np.any(np.isinf(con)):
+            raise ValueError("`continuum` has infinite values; allowed: finite strains, "
+                             "or NaN where the field does not reach")
+        for name, a in (("t", t), ("n", n)):
+            if not np.all(np.isfinite(a)) or np.any(np.diff(a) <= 0):
+                raise ValueError(f"`{name}` must be finite and strictly increasing, got "
+                                 f"{a[:6].tolist()}{' ...' if a.size > 6 else ''}")
         object.__setattr__(self, "eps", _positive("eps", self.eps))
         object.__setattr__(self, "amplitude", _positive("amplitude", self.amplitude))
         for name, a in (("t", t), ("T", T), ("n", n), ("X", X), ("lattice", lat),
@@ -243,6 +250,9 @@ def align_arrays(t, n, lattice, continuum, eps: float, *, amplitude: float | Non
     Aligned
     """
     eps = _positive("eps", eps)
+    for name, a in (("t", t), ("n", n), ("lattice", lattice), ("continuum", continuum)):
+        if np.iscomplexobj(a):
+            raise TypeError(f"`{name}` is complex; allowed: real numbers")
     t = np.atleast_1d(np.asarray(t, dtype=float))
     n = np.atleast_1d(np.asarray(n, dtype=float))
     lattice = np.asarray(lattice, dtype=float)

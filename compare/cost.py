@@ -28,8 +28,8 @@ from .scene import SceneError
 __all__ = ["CALIBRATION", "DEFAULT_LIMITS", "BudgetError", "Cost", "Limits", "check",
            "estimate", "parse_size"]
 
-#: Chains up to this many beads get their step from the real initial state (a few MB).
-EXACT_SITES = 1_000_000
+#: Chains up to this many beads get their step from the real initial state (about 10 MB).
+EXACT_SITES = 100_000
 #: Seconds per (force evaluation x contact) and per force evaluation, measured with
 #: Verlet on 200-20000 beads (Intel Xeon @ 2.00GHz, 2 cores, shared): the compiled
 #: kernel (integer and half-integer p up to 16) and numpy's power (any other p).
@@ -214,8 +214,11 @@ def _lattice_step(pl):
     return name, dt, stages, float(np.min(chain.mass))
 
 
-def estimate(pl) -> Cost:
+def estimate(pl, limits: Limits | None = None) -> Cost:
     """The :class:`Cost` of the plan ``pl`` (nothing is run; milliseconds).
+
+    With ``limits``, a plan over the memory budget stops at the memory estimate (no
+    lattice step: nothing of the chain's size is built for a refusal).
 
     Raises
     ------
@@ -259,7 +262,7 @@ def estimate(pl) -> Cost:
     cost = Cost(beads=beads, contacts=contacts, snapshots=snaps, record_rows=rows,
                 record_bytes=record_bytes, cells=cells, memory_bytes=memory,
                 drivers=drivers)
-    if not pl.lattice:
+    if not pl.lattice or (limits is not None and memory > limits.max_memory):
         return cost
     name, dt, stages, m_min = _lattice_step(pl)
     landings = snaps + rows
@@ -298,7 +301,7 @@ def check(pl, limits: Limits | None = None) -> Cost:
     s = pl.scene
     limits = limits_of(s) if limits is None else limits
     _check_geometry(pl)
-    cost = estimate(pl)
+    cost = estimate(pl, limits)
     if cost.memory_bytes > limits.max_memory:
         raise BudgetError(f"{s.source}: needs about {_size(cost.memory_bytes)} of memory, "
                           f"over the budget {_size(limits.max_memory)}: driven by "

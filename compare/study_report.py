@@ -216,9 +216,11 @@ def _save(fig: Figure, path: Path) -> Path:
 
 
 def _meta(result: StudyResult, extra: dict | None = None) -> str:
-    return json.dumps({"kind": result.kind, "metric": result.metric,
-                       "repeats": result.repeats, "versions": versions(),
-                       **(extra or {})}, indent=2, default=str)
+    from ._io import plain
+
+    return json.dumps(plain({"kind": result.kind, "metric": result.metric,
+                             "repeats": result.repeats, "versions": versions(),
+                             **(extra or {})}), indent=2, default=str, allow_nan=False)
 
 
 def write_convergence(result: StudyResult, out, meta: dict | None = None) -> list[Path]:

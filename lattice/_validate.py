@@ -52,9 +52,11 @@ def array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
         raise TypeError(f"`{name}` must be an array of numbers of shape {shape}, got "
                         f"{show(value)}")
     try:
+        if np.iscomplexobj(value):  # float() would drop the imaginary part silently
+            raise TypeError
         a = np.array(value, dtype=float)
     except (TypeError, ValueError):
-        raise TypeError(f"`{name}` must be an array of numbers of shape {shape}, got "
+        raise TypeError(f"`{name}` must be an array of real numbers of shape {shape}, got "
                         f"{show(value)}") from None
     if a.shape != shape:
         raise ValueError(f"`{name}` has shape {a.shape}; expected {shape}")

@@ -136,6 +136,7 @@ class SweepResult:
         """Write the summaries, figures and report into ``out`` (default: ``self.out``)."""
         import json
 
+        from .._io import plain
         from ..document import Heading, Image, Items, Table, Text
         from ..report import _dict_table, _fmt, _png, _write_all
 
@@ -145,7 +146,8 @@ class SweepResult:
         files = {"summary.csv": to_csv(rows),
                  "summary.nc": lambda path: self.to_xarray().to_netcdf(path),
                  "sweep.toml": self.sweep.to_toml(),
-                 "sweep.json": json.dumps(manifest, indent=2, default=str) + "\n"}
+                 "sweep.json": json.dumps(plain(manifest), indent=2, default=str,
+                                          allow_nan=False) + "\n"}
         if srows:
             files["scores.csv"] = to_csv(srows)
         images, blocks = {}, [Heading(f"hertzshock sweep: {self.sweep.name}", 1)]

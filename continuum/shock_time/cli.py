@@ -74,7 +74,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "T_s": _num(pred.time), "t_s": _num(t_s), "x0": pred.x0,
             "position": pred.position, "degenerate": pred.degenerate, "reason": pred.reason,
         }
-        print(json.dumps(record))
+        print(json.dumps(record, allow_nan=False))
         return 0
     print(f"T_s = {pred.time:.10g} (continuum)   "
           f"t_s = T_s / eps = {t_s:.10g} (lattice, eps = {eps:g})")

@@ -1,0 +1,196 @@
+"""Inputs that once ended in tracebacks, hangs, huge allocations or silent wrong answers:
+each is refused in one line naming its key or file, fast, without allocating its size."""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+import tracemalloc
+
+import numpy as np
+import pytest
+
+from compare import cost
+from compare.align import align_arrays
+from compare.cli import main
+from compare.plan import plan
+from compare.scene import MAX_FILE_BYTES, Scene, SceneError
+from compare.sweeps import Sweep
+from continuum import Flux, Sech, shock_time
+from lattice import Chain, Hertz, State, time_step
+
+#: The issue's requests that planned runs which cannot finish: TOML -> key named.
+OVER_BUDGET = {
+    "p50": ("[material]\np = 50\ndelta0 = 0\n[initial]\na = 10\n[chain]\nsites = 200\n"
+            "[outputs]\nprofile_times = [100]\n", r"lattice steps.*\[material\] p = 50"),
+    "tiny_mass": ("[effects]\nmasses = [1e-300]\n[outputs]\nprofile_times = [100]\n",
+                  r"lattice steps.*\[effects\] masses"),
+    "tiny_dt": ("[solvers.lattice]\ndt = 1e-9\n[outputs]\nprofile_times = [100]\n",
+                r"lattice steps.*\[solvers.lattice\] dt = 1e-09"),
+    "long_shock_search": ("[material]\np = 1.0001\ndelta0 = 0.01\n[outputs]\n"
+                          "shock_time = true\n", r"memory.*\[outputs\] resolution"),
+    "billion_sites": ("[chain]\nsites = 1000000000\n[outputs]\nprofile_times = [1e9]\n",
+                      r"memory.*\[chain\] sites = 1000000000"),
+    "fine_record": ("[outputs]\nresolution = 1e-9\nshock_time = true\n",
+                    r"memory.*\[outputs\] resolution = 1e-09"),
+    "fast_striker": ("[effects]\nstriker = { velocity = 1e300 }\n[outputs]\n"
+                     "profile_times = [10]\n", r"lattice steps.*\[effects\] striker"),
+    "many_times": ("[chain]\nsites = 20000\n[outputs]\nprofile_times = ["
+                   + ", ".join(str(float(i)) for i in range(1, 30001)) + "]\n",
+                   r"memory.*\[outputs\] profile_times \(30000 profiles"),
+}
+
+
+@pytest.fixture(scope="module")
+def warm():
+    """Libraries imported and kernels compiled once: the timings below are the refusals'."""
+    plan(Scene.from_toml("[outputs]\nprofile_times = [1]\nshock_time = true\n"))
+
+
+@pytest.mark.parametrize("name", list(OVER_BUDGET))
+def test_a_request_over_budget_is_refused_fast_without_allocating(name, warm):
+    text, key = OVER_BUDGET[name]
+    scene = Scene.from_toml(text, source=f"{name}.toml")
+    tracemalloc.start()
+    start = time.perf_counter()
+    with pytest.raises(cost.BudgetError, match=key) as info:
+        plan(scene)
+    seconds = time.perf_counter() - start
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert "\n" not in str(info.value) and str(info.value).startswith(f"{name}.toml: ")
+    assert seconds < 1.0, seconds
+    assert peak < 8 * 2**20, peak  # bytes: the refusal allocates nothing of the run's size
+
+
+def test_limits_raise_the_budget_and_the_estimate_is_the_simulated_step():
+    text = "[chain]\nsites = 300\n[outputs]\nprofile_times = [50, 100]\n"
+    scene = Scene.from_toml(text)
+    pl = plan(scene)
+    estimate = cost.estimate(pl)
+    run_scene = Scene.from_toml(text)
+    from compare.bridge import lattice_setup
+
+    chain, state = lattice_setup(run_scene, pl)
+    name, dt = time_step(chain, state)
+    assert (estimate.integrator, estimate.dt) == (name, dt)
+    assert estimate.steps == pytest.approx(100.0 / dt, rel=1e-12)
+    with pytest.raises(cost.BudgetError, match=r"over the budget 10"):
+        plan(scene.replace(**{"limits.max_steps": 10}))
+    assert plan(scene.replace(**{"limits.max_steps": 10**6})).sites == 300
+    tight = scene.replace(**{"limits.max_memory": "10 KiB"})
+    with pytest.raises(cost.BudgetError, match=r"over the budget 10 KiB"):
+        plan(tight)
+
+
+def test_damping_100_takes_the_step_auto_chose():
+    scene = Scene.from_toml("[effects]\ndamping = 100\n[outputs]\nprofile_times = [1]\n")
+    pl = plan(scene)
+    from compare.bridge import lattice_setup
+
+    chain, state = lattice_setup(scene, pl)
+    _, dt = time_step(chain, state)
+    assert dt * 100 <= 0.5
+
+
+@pytest.mark.parametrize("text, key", [
+    ("[initial]\ncenter = -1e6\n[outputs]\nprofile_times = [10]\n", r"\[initial\] center"),
+    ("[chain]\nsites = 50\n[outputs]\nprofile_times = [10]\n",
+     r"\[chain\] sites = 50 \(the automatic centre is 83.3"),
+    ("[initial]\nb = 5\n[outputs]\nprofile_times = [10]\n", r"narrower than a bead.*b = 5"),
+])
+def test_a_pulse_off_the_chain_or_narrower_than_a_bead_is_refused(text, key):
+    with pytest.raises(SceneError, match=key):
+        plan(Scene.from_toml(text, source="s.toml"))
+
+
+@pytest.mark.parametrize("target", ["/dev/zero", "/dev/urandom", "fifo", "folder"])
+@pytest.mark.parametrize("loader", [Scene.load, Sweep.load])
+def test_only_regular_files_are_read(tmp_path, target, loader):
+    if target == "fifo":
+        path = tmp_path / "fifo"
+        os.mkfifo(path)
+    elif target == "folder":
+        path = tmp_path
+    else:
+        path = target
+    start = time.perf_counter()
+    with pytest.raises(SceneError, match=rf"^{path}: the (scene|sweep) file is a "):
+        loader(str(path))
+    assert time.perf_counter() - start < 1.0
+
+
+def test_a_sweep_base_that_is_a_device_is_refused(tmp_path):
+    path = tmp_path / "sw.toml"
+    path.write_text('base = "/dev/zero"\n[axes]\n"material.p" = [1.2]\n')
+    with pytest.raises(SceneError, match=r"/dev/zero: the scene file is a character device"):
+        Sweep.load(path)
+
+
+def test_size_nesting_and_encoding_refusals_name_the_file(tmp_path):
+    big = tmp_path / "big.toml"
+    big.write_bytes(b"#" * (MAX_FILE_BYTES + 1))
+    with pytest.raises(SceneError, match=rf"big.toml: the scene file has {MAX_FILE_BYTES + 1}"):
+        Scene.load(big)
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 500 + "]" * 500 + "\n")
+    for loader in (Scene.load, Sweep.load):
+        with pytest.raises(SceneError, match=r"deep.toml: .*nested 500 deep; allowed: at most"):
+            loader(deep)
+    # brackets inside strings and comments are not nesting
+    Scene.from_toml('description = "' + "[" * 100 + '" # ' + "{" * 100 + "\n")
+    bad = tmp_path / "bad.toml"
+    bad.write_bytes(b"name = '\xff'\n")
+    with pytest.raises(SceneError, match=r"bad.toml: not valid TOML: not UTF-8"):
+        Sweep.load(bad)
+
+
+def test_shock_time_is_finite_or_refused_with_its_reason():
+    with pytest.raises(ValueError, match=r"`p` = 400.*overflows a float"):
+        shock_time(Flux(p=400, delta0=0.01), Sech(a=0.01, b=0.3))
+    # the scene's largest p, in logs: the closed form at delta0 = 0 (docs/continuum.md)
+    p, a, b = 50.0, 0.01, 0.3
+    h = math.sqrt(2 / (p + 1)) * ((p - 1) / (p + 1)) ** ((p - 1) / 4)
+    exact = 2 / ((p - 1) * math.sqrt(p) * a ** ((p - 1) / 2) * b * h)
+    got = shock_time(Flux(p=p, delta0=0.0), Sech(a=a, b=b)).time
+    assert got == pytest.approx(exact, rel=1e-8)
+    tiny = shock_time(Flux(p=1.5, delta0=0.01), Sech(a=1e-200, b=0.3))
+    assert math.isfinite(tiny.time) and tiny.time > 0
+
+
+def test_align_refuses_infinite_or_unordered_input_and_complex_arrays():
+    t, n = np.array([0.0, 1.0]), np.arange(3.0)
+    lat = np.ones((2, 3))
+    with pytest.raises(ValueError, match="`continuum` has infinite values"):
+        align_arrays(t, n, lat, np.full((2, 3), np.inf), 1.0)
+    with pytest.raises(ValueError, match="`t` must be finite and strictly increasing"):
+        align_arrays(t[::-1], n, lat, lat, 1.0)
+    with pytest.raises(TypeError, match="`continuum` is complex"):
+        align_arrays(t, n, lat, lat + 1j, 1.0)
+    chain = Chain(law=Hertz(p=1.5), sites=4)
+    with pytest.raises(TypeError, match="`strain` must be an array of real numbers"):
+        State.from_strain(chain, np.ones(5) * (1 + 1j))
+
+
+def test_cli_refusals_are_one_line_exit_2(tmp_path, capsys):
+    assert main(["run", "fig1b", "--out", ""]) == 2
+    assert "`--out` = '' is not allowed" in capsys.readouterr().err
+    scene = tmp_path / "p50.toml"
+    scene.write_text(OVER_BUDGET["p50"][0])
+    assert main(["run", str(scene), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "[material] p = 50" in err[0]
+    assert not (tmp_path / "out").exists()
+    assert main(["run", str(scene), "--dry-run"]) == 2  # the dry run refuses it too
+    capsys.readouterr()
+    assert main(["run", str(scene), "--dry-run", "--max-steps", "1e40"]) == 0
+    assert "cost: " in capsys.readouterr().out
+    assert main(["run", "fig1b", "--dry-run", "--max-memory", "lots"]) == 2
+    assert "`--max-memory` = 'lots'" in capsys.readouterr().err
+
+
+def test_strict_json_writes_nan_as_null():
+    from compare.cli import _dumps
+
+    assert _dumps({"x": math.nan, "y": math.inf}, indent=None) == '{"x": null, "y": "inf"}'
