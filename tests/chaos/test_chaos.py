@@ -15,6 +15,7 @@ import random
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -306,11 +307,16 @@ def test_wait_waits_for_the_holder(chaos):
     (chaos.tmp / "quick.toml").write_text(scene_text("quick", 200, 100.0))
     first = _holder(chaos, "run", "slow.toml", "--out", "out")
     second = chaos.start("run", "quick.toml", "--out", "out", "--wait")
-    assert wait_for(lambda: second.poll() is not None, 3) is False  # still waiting
+    line = []
+    reader = threading.Thread(target=lambda: line.append(second.stderr.readline()),
+                              daemon=True)
+    reader.start()
+    reader.join(timeout=180)  # its first line: whom it waits for
+    assert line and f"waiting for process {first.pid}" in line[0]
+    assert second.poll() is None  # still waiting
     first.send_signal(signal.SIGKILL)
     first.wait()
     assert second.wait(timeout=300) == 0
-    assert f"waiting for process {first.pid}" in second.stderr.read()
     assert run_output(chaos.tmp / "out") == "quick"
 
 
