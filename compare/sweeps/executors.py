@@ -17,11 +17,11 @@ point keeps running after the sweep returns.
   workers comes back as ``KilledWorker`` and is recorded as failed.
 
 Workers ignore SIGINT: Ctrl-C reaches the client, which stops them and keeps what is stored.
-No orphans: every pool worker (and every Dask worker process of a LocalCluster) watches
-the sweep's process and exits within :data:`WATCH_SECONDS` of its death, SIGKILL
-included (:func:`watch_parent`: a pidfd, else polling, plus the kernel's parent-death
-signal); the fork server and the resource tracker then exit on their own, their pipes
-closed.
+No orphans: while a pool or a Dask client runs, a small :func:`reaper` process kills
+every process the sweep started (workers, fork server, resource tracker, Dask's workers,
+also those still starting up) within a second of the sweep's death, SIGKILL included;
+and every running worker watches the sweep's process itself (:func:`watch_parent`: a
+pidfd, else polling, plus the kernel's parent-death signal).
 """
 
 from __future__ import annotations
@@ -40,8 +40,8 @@ from dataclasses import dataclass
 
 from .compute import compute
 
-__all__ = ["MAX_ATTEMPTS", "WATCH_SECONDS", "Dask", "Pool", "Serial", "Task", "make_executor",
-           "watch_parent"]
+__all__ = ["MAX_ATTEMPTS", "REAP_SECONDS", "WATCH_SECONDS", "Dask", "Pool", "Serial", "Task",
+           "make_executor", "reaper", "watch_parent"]
 
 #: How many times a point whose worker died is started before it is recorded as failed.
 MAX_ATTEMPTS = 3
@@ -135,6 +135,66 @@ def watch_parent(pid: int) -> None:
     threading.Thread(target=wait, name="hertzshock-watch-parent", daemon=True).start()
 
 
+#: The reaper: a small process that outlives the sweep's and kills what it started. It
+#: scans /proc every REAP_SECONDS for the sweep's descendants (PID and start time), and
+#: once the sweep's process is gone (its own parent changed) it kills the last ones seen.
+REAP_SECONDS = 0.25
+_REAPER = r"""
+import os, signal, sys, time
+parent, period = int(sys.argv[1]), float(sys.argv[2])
+def table():
+    rows = {}
+    for e in os.listdir("/proc"):
+        if e.isdigit():
+            try:
+                with open(f"/proc/{e}/stat") as f:
+                    st = f.read()
+            except OSError:
+                continue
+            rest = st[st.rindex(")") + 2:].split()
+            rows[int(e)] = (int(rest[1]), rest[19])
+    return rows
+known = {}
+while os.getppid() == parent:
+    rows = table()
+    tree, grew = {parent}, True
+    while grew:
+        grew = False
+        for pid, (ppid, start) in rows.items():
+            if ppid in tree and pid not in tree and pid != os.getpid():
+                tree.add(pid)
+                known[pid] = start
+                grew = True
+    known = {pid: start for pid, start in known.items() if pid in rows}
+    time.sleep(period)
+rows = table()
+for pid, start in known.items():
+    if pid in rows and rows[pid][1] == start:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+"""
+
+
+@contextlib.contextmanager
+def reaper():
+    """Within the block, a process that kills every process this one started (pool
+    workers, the fork server, the resource tracker, Dask's) if this one dies first,
+    SIGKILL included; stopped at the end of the block."""
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-S", "-c", _REAPER, str(os.getpid()),
+                             str(REAP_SECONDS)], stdin=subprocess.DEVNULL,
+                            close_fds=True, start_new_session=False)
+    try:
+        yield proc
+    finally:
+        proc.kill()
+        proc.wait()
+
+
 def _worker_init(parent: int):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     watch_parent(parent)
@@ -191,6 +251,10 @@ class Pool:
             proc.join(timeout=5)
 
     def run(self, tasks):
+        with reaper():
+            yield from self._run(tasks)
+
+    def _run(self, tasks):
         pending = deque(tasks)
         attempts: dict[str, int] = {}
         while pending:
@@ -287,12 +351,16 @@ class Dask:
                              "'local'") from None
 
     def run(self, tasks):
-        from distributed import as_completed
-        from distributed.scheduler import KilledWorker
-
         tasks = list(tasks)
         if not tasks:
             return
+        with reaper():
+            yield from self._run(tasks)
+
+    def _run(self, tasks):
+        from distributed import as_completed
+        from distributed.scheduler import KilledWorker
+
         client, cluster = self._client()
         futures = {}
         try:
