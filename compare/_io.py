@@ -27,7 +27,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 __all__ = ["FolderLocked", "atomic_path", "clean_staging", "lock_folder", "lock_path",
-           "plain", "versions", "write_folder"]
+           "pid_alive", "plain", "versions", "write_folder"]
 
 #: ``renameat2`` flag: exchange the two names atomically (Linux >= 3.15).
 _RENAME_EXCHANGE = 2
@@ -63,7 +63,8 @@ def _umask() -> int:
     return umask
 
 
-def _alive(pid: int) -> bool:
+def pid_alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists (another user's included)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -92,7 +93,7 @@ def clean_staging(out: str | os.PathLike) -> list[Path]:
             if not entry.name.startswith(prefix):
                 continue
             pid = entry.name[len(prefix):].partition("-")[0]
-            if pid.isdigit() and _alive(int(pid)) and int(pid) != os.getpid():
+            if pid.isdigit() and pid_alive(int(pid)) and int(pid) != os.getpid():
                 continue
             if entry.is_dir() and not entry.is_symlink():
                 shutil.rmtree(entry, ignore_errors=True)

@@ -38,6 +38,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 
+from .._io import pid_alive as _alive
 from .compute import compute
 
 __all__ = ["MAX_ATTEMPTS", "REAP_SECONDS", "WATCH_SECONDS", "Dask", "Pool", "Serial", "Task",
@@ -94,16 +95,6 @@ class Serial:
 #: How often a worker without a pidfd checks that the sweep's process is alive (seconds).
 WATCH_SECONDS = 0.5
 _PR_SET_PDEATHSIG = 1
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
 
 
 def watch_parent(pid: int) -> None:
