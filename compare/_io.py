@@ -209,14 +209,19 @@ def write_folder(out: str | os.PathLike,
             if (out / rel).exists():
                 _link_tree(out / rel, stage / rel)
         for rel in order:
-            with atomic_path(stage / rel) as tmp:  # complete on disk before the swap
-                data = files[rel]
-                if isinstance(data, str):
-                    tmp.write_text(data, encoding="utf-8")
-                elif isinstance(data, bytes):
-                    tmp.write_bytes(data)
-                else:
-                    data(tmp)
+            try:
+                with atomic_path(stage / rel) as tmp:  # complete on disk before the swap
+                    data = files[rel]
+                    if isinstance(data, str):
+                        tmp.write_text(data, encoding="utf-8")
+                    elif isinstance(data, bytes):
+                        tmp.write_bytes(data)
+                    else:
+                        data(tmp)
+            except OSError as exc:
+                if exc.filename is not None or exc.errno is None:
+                    raise
+                raise OSError(exc.errno, exc.strerror, str(out / rel)) from exc
         _swap(stage, out)
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import errno
 import importlib
 import json
 import os
@@ -328,6 +329,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except OSError as exc:  # an output folder or file that cannot be written
         where = f": {exc.filename}" if exc.filename else ""
+        if exc.errno in (errno.EFBIG, errno.ENOSPC, errno.EDQUOT):  # the disk, not the input
+            print(f"hertzshock: run failed: cannot write the outputs ({exc.strerror})"
+                  f"{where}", file=sys.stderr)
+            return 1
         print(f"hertzshock: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
