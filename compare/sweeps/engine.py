@@ -187,22 +187,19 @@ def _record(point, payload) -> dict:
 
 
 def _cost(point) -> float:
-    """A rough guess of a point's run time, only to order the work (longest first):
-    beads x lattice steps, the steps set by the fastest frequency (a step of about
-    0.5 / omega_max) or by the record interval when that is finer.  0 when the point
-    cannot be planned (it will fail, and say why, when it runs)."""
+    """The point's estimated wall time (:func:`compare.cost.estimate`), to order the work
+    (longest first); 0 when the point cannot be planned (it will fail, and say why, when
+    it runs).  A point over its budget refuses the whole sweep before anything runs."""
+    from ..cost import BudgetError, estimate
     from ..plan import plan
 
     try:
         pl = plan(point.scene)
+    except BudgetError as exc:
+        raise BudgetError(f"point {point.index} ({point.scene.name}): {exc}") from None
     except Exception:  # noqa: BLE001 - the point's own run reports the error
         return 0.0
-    if not pl.lattice:
-        return 0.0
-    s = point.scene
-    omega = 2.0 * (s.p * (s.delta0 + s.initial["a"]) ** (s.p - 1)) ** 0.5
-    per_time = max(2.0 * omega, 1.0 / pl.record if pl.record else 0.0)
-    return float(pl.sites * pl.lattice_end * per_time)
+    return estimate(pl).seconds
 
 
 def _usable(rec, retry_failed) -> bool:

@@ -190,6 +190,19 @@ def test_cli_refusals_are_one_line_exit_2(tmp_path, capsys):
     assert "`--max-memory` = 'lots'" in capsys.readouterr().err
 
 
+def test_a_sweep_with_a_point_over_budget_is_refused_before_any_point_runs(tmp_path):
+    from compare.sweeps import run_sweep
+
+    (tmp_path / "base.toml").write_text("[chain]\nsites = 300\n[outputs]\n"
+                                        "profile_times = [100]\n")
+    path = tmp_path / "sw.toml"
+    path.write_text('base = "base.toml"\n[axes]\n"material.p" = [1.5, 50.0]\n'
+                    '"initial.a" = [10.0]\n')
+    with pytest.raises(cost.BudgetError, match=r"point 1 .*lattice steps.*p = 50"):
+        run_sweep(Sweep.load(path), tmp_path / "out", workers=1)
+    assert not list((tmp_path / "out").rglob("*.json"))
+
+
 def test_strict_json_writes_nan_as_null():
     from compare.cli import _dumps
 
