@@ -112,6 +112,7 @@ def _run(args) -> int:
     from .run import run
     from .scene import Scene
 
+    out = None if args.dry_run else _out(args.out)  # before the scene: a bad --out first
     scene = _budget(Scene.load(args.scene), args)
     if args.dry_run:
         lines = []
@@ -123,7 +124,6 @@ def _run(args) -> int:
     if scene.is_sweep:
         raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock sweep` (or "
                          "--dry-run to see its points)")
-    out = _out(args.out)
     with _locked(args):
         plan(scene)  # refused (budget, geometry) before the run starts
         result = run(scene)
