@@ -242,31 +242,46 @@ def lock_folder(out: str | os.PathLike, wait: bool = False):
     """Hold the advisory lock of ``out`` for the block: one writer per folder.
 
     An exclusive ``flock`` on :func:`lock_path` (released by the kernel when the process
-    ends, however it ends), the holder's PID written in the file.  Held by another
-    process: :class:`FolderLocked` naming that PID, or, with ``wait``, block until it is
-    released (one line on stderr says whom it waits for).
+    ends, however it ends), the holder's PID written in the file, the file removed when
+    the block ends (a killed holder's file stays until the next holder's end).  Held by
+    another process: :class:`FolderLocked` naming that PID, or, with ``wait``, block
+    until it is released (one line on stderr says whom it waits for).
     """
     path = lock_path(out)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
-    try:
+    told = False
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0), 0o666)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
             if not wait:
+                os.close(fd)
                 raise FolderLocked(
                     f"`--out` {str(out)!r} is in use by process {holder} (lock "
                     f"{str(path)!r}); allowed: one writer per folder: wait for it, pass "
                     "--wait, or choose another --out") from None
-            print(f"hertzshock: waiting for process {holder}, which writes {str(out)!r}",
-                  file=sys.stderr)
+            if not told:
+                print(f"hertzshock: waiting for process {holder}, which writes "
+                      f"{str(out)!r}", file=sys.stderr, flush=True)
+                told = True
             fcntl.flock(fd, fcntl.LOCK_EX)
+        try:  # the file may have been removed by the previous holder meanwhile: retry
+            same = os.stat(path).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    try:
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
         yield path
     finally:
-        os.close(fd)  # releases the lock; the file stays (removing it would race)
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(path)  # still held: a newcomer opening it now retries (above)
+        os.close(fd)
 
 
 def versions() -> dict:

@@ -207,3 +207,30 @@ def test_strict_json_writes_nan_as_null():
     from compare.cli import _dumps
 
     assert _dumps({"x": math.nan, "y": math.inf}, indent=None) == '{"x": null, "y": "inf"}'
+
+
+def test_the_lock_refuses_a_second_holder_and_is_removed_after(tmp_path):
+    import subprocess
+    import sys
+
+    from compare._io import FolderLocked, lock_folder, lock_path
+
+    out = tmp_path / "out"
+    code = ("import sys, time; from compare._io import lock_folder\n"
+            "with lock_folder(sys.argv[1]):\n    print('held', flush=True); time.sleep(60)\n")
+    holder = subprocess.Popen([sys.executable, "-c", code, str(out)], stdout=subprocess.PIPE,
+                              text=True, env={**os.environ, "PYTHONPATH": os.pathsep.join(
+                                  sys.path)})
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with pytest.raises(FolderLocked, match=rf"in use by process {holder.pid} "), \
+                lock_folder(out):
+            pass
+    finally:
+        holder.kill()
+        holder.wait()
+        holder.stdout.close()
+    assert lock_path(out).read_text().strip() == str(holder.pid)  # a killed holder's
+    with lock_folder(out) as path:  # the kernel released it
+        assert path.read_text().strip() == str(os.getpid())
+    assert not lock_path(out).exists()
