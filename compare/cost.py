@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from .scene import SceneError
 
 __all__ = ["CALIBRATION", "DEFAULT_LIMITS", "BudgetError", "Cost", "Limits", "check",
-           "estimate", "parse_size"]
+           "estimate", "limits_of", "parse_size"]
 
 #: Chains up to this many beads get their step from the real initial state (about 10 MB).
 EXACT_SITES = 100_000
@@ -228,7 +228,6 @@ def estimate(pl, limits: Limits | None = None) -> Cost:
     s = pl.scene
     beads = int(pl.sites)
     contacts = beads + 1
-    memory = 0.0
     drivers = {}
     name = dt = None
     steps = fevals = seconds = 0.0
@@ -240,25 +239,24 @@ def estimate(pl, limits: Limits | None = None) -> Cost:
     if pl.record:
         rows = math.floor(pl.lattice_end / pl.record) + 1
     record_bytes = rows * contacts * _BYTES
-    cells, cell_steps = 0.0, 0.0
+    cells, cell_steps, grid_bytes = 0.0, 0.0, 0.0
     for method, times in pl.continuum.items():
         per_site = s.solvers[method].get("cells_per_site") or (
             1 if method in ("characteristics", "lax_oleinik") else 4)
         n = per_site * contacts
         cells += n
-        memory += 3.0 * n * len(times) * _BYTES + 8.0 * n * _BYTES
+        grid_bytes += 3.0 * n * len(times) * _BYTES + 8.0 * n * _BYTES
         if method not in ("characteristics", "lax_oleinik"):
             cell_steps += n * (max(times) / (s.eps / per_site)) * 4  # CFL ~ 1/2, speed ~ 2
-    memory += state_bytes + 2.0 * (snap_bytes + record_bytes)  # the report copies them
+    memory = grid_bytes + state_bytes + 2.0 * (snap_bytes + record_bytes)  # report copies
     biggest = max((("record", 2.0 * record_bytes), ("snapshots", 2.0 * snap_bytes),
-                   ("chain", state_bytes)), key=lambda kv: kv[1])[0]
+                   ("chain", state_bytes), ("grids", grid_bytes)), key=lambda kv: kv[1])[0]
     drivers["memory"] = {
         "record": f"[outputs] resolution = {s.outputs['resolution']:g} (a record of "
                   f"{rows:.3g} rows x {contacts} contacts)",
         "snapshots": f"[outputs] profile_times ({snaps} profiles x {contacts} contacts)",
-        "chain": _sites_key(pl)}[biggest]
-    if memory < 3.0 * cells * _BYTES * 2 and cells:
-        drivers["memory"] = "[solvers.<method>] cells_per_site (the continuum grids)"
+        "chain": _sites_key(pl),
+        "grids": f"[solvers.<method>] cells_per_site ({cells:.3g} continuum cells)"}[biggest]
     cost = Cost(beads=beads, contacts=contacts, snapshots=snaps, record_rows=rows,
                 record_bytes=record_bytes, cells=cells, memory_bytes=memory,
                 drivers=drivers)
