@@ -232,8 +232,9 @@ def _kill_sweeps(chaos, trials: int, seed: int) -> dict:
     rng = random.Random(seed)
     counts = {"killed": 0, "finished": 0}
     for _ in range(trials):
-        for record in rng.sample(sorted((out / "records").glob("*.json")), k=2):
-            record.unlink()  # two points to compute again
+        stored = sorted((out / "records").glob("*.json"))
+        for record in rng.sample(stored, k=min(2, len(stored))):
+            record.unlink()  # up to two points to compute again
         proc = chaos.start("sweep", sweep, "--out", out, "--workers", "1")
         killed = chaos.kill_after(proc, rng.uniform(0.0, 1.1 * duration))
         counts["killed" if killed else "finished"] += 1
@@ -268,7 +269,8 @@ def test_sigkill_of_reproduce_leaves_the_old_or_the_new_report(chaos):
     expected = files(out) - {p for p in files(out) if p.startswith("sweeps/")}
     rng = random.Random(5)
     for _ in range(5):
-        for record in rng.sample(sorted(out.glob("sweeps/*/records/*.json")), k=3):
+        stored = sorted(out.glob("sweeps/*/records/*.json"))
+        for record in rng.sample(stored, k=min(3, len(stored))):
             record.unlink()
         proc = chaos.start("reproduce", "--quick", "--out", out)
         chaos.kill_after(proc, rng.uniform(0.0, 1.1 * duration))
