@@ -136,6 +136,7 @@ class SweepResult:
         """Write the summaries, figures and report into ``out`` (default: ``self.out``)."""
         import json
 
+        from .._io import plain
         from ..document import Heading, Image, Items, Table, Text
         from ..report import _dict_table, _fmt, _png, _write_all
 
@@ -145,7 +146,8 @@ class SweepResult:
         files = {"summary.csv": to_csv(rows),
                  "summary.nc": lambda path: self.to_xarray().to_netcdf(path),
                  "sweep.toml": self.sweep.to_toml(),
-                 "sweep.json": json.dumps(manifest, indent=2, default=str) + "\n"}
+                 "sweep.json": json.dumps(plain(manifest), indent=2, default=str,
+                                          allow_nan=False) + "\n"}
         if srows:
             files["scores.csv"] = to_csv(srows)
         images, blocks = {}, [Heading(f"hertzshock sweep: {self.sweep.name}", 1)]
@@ -175,7 +177,8 @@ class SweepResult:
             blocks.append(Text(f"The first {len(shown)} of {len(rows)} points; all of them "
                                "are in summary.csv."))
         blocks += _dict_table("Versions", manifest["versions"], ("package", "version"))
-        return _write_all(out, blocks, images, files, f"hertzshock sweep: {self.sweep.name}")
+        return _write_all(out, blocks, images, files, f"hertzshock sweep: {self.sweep.name}",
+                          keep=("records",))
 
 
 def _record(point, payload) -> dict:
@@ -184,22 +187,19 @@ def _record(point, payload) -> dict:
 
 
 def _cost(point) -> float:
-    """A rough guess of a point's run time, only to order the work (longest first):
-    beads x lattice steps, the steps set by the fastest frequency (a step of about
-    0.5 / omega_max) or by the record interval when that is finer.  0 when the point
-    cannot be planned (it will fail, and say why, when it runs)."""
+    """The point's estimated wall time (:func:`compare.cost.estimate`), to order the work
+    (longest first); 0 when the point cannot be planned (it will fail, and say why, when
+    it runs).  A point over its budget refuses the whole sweep before anything runs."""
+    from ..cost import BudgetError, estimate
     from ..plan import plan
 
     try:
         pl = plan(point.scene)
+    except BudgetError as exc:
+        raise BudgetError(f"point {point.index} ({point.scene.name}): {exc}") from None
     except Exception:  # noqa: BLE001 - the point's own run reports the error
         return 0.0
-    if not pl.lattice:
-        return 0.0
-    s = point.scene
-    omega = 2.0 * (s.p * (s.delta0 + s.initial["a"]) ** (s.p - 1)) ** 0.5
-    per_time = max(2.0 * omega, 1.0 / pl.record if pl.record else 0.0)
-    return float(pl.sites * pl.lattice_end * per_time)
+    return estimate(pl).seconds
 
 
 def _usable(rec, retry_failed) -> bool:

@@ -17,21 +17,32 @@ point keeps running after the sweep returns.
   workers comes back as ``KilledWorker`` and is recorded as failed.
 
 Workers ignore SIGINT: Ctrl-C reaches the client, which stops them and keeps what is stored.
+No orphans: while a pool or a Dask client runs, a small :func:`reaper` process kills
+every process the sweep started (workers, fork server, resource tracker, Dask's workers,
+also those still starting up) within a second of the sweep's death, SIGKILL included;
+and every running worker watches the sweep's process itself (:func:`watch_parent`: a
+pidfd, else polling, plus the kernel's parent-death signal).
 """
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import logging
 import os
+import select
 import signal
+import threading
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 
+from .._io import pid_alive as _alive
 from .compute import compute
 
-__all__ = ["MAX_ATTEMPTS", "Dask", "Pool", "Serial", "Task", "make_executor"]
+__all__ = ["MAX_ATTEMPTS", "REAP_SECONDS", "WATCH_SECONDS", "Dask", "Pool", "Serial", "Task",
+           "make_executor", "reaper", "watch_parent"]
 
 #: How many times a point whose worker died is started before it is recorded as failed.
 MAX_ATTEMPTS = 3
@@ -81,8 +92,103 @@ class Serial:
             yield task.key, compute(task.toml, task.label)
 
 
-def _ignore_sigint():
+#: How often a worker without a pidfd checks that the sweep's process is alive (seconds).
+WATCH_SECONDS = 0.5
+_PR_SET_PDEATHSIG = 1
+
+
+def watch_parent(pid: int) -> None:
+    """End this process when the process ``pid`` (the sweep's) ends, however it ends.
+
+    The kernel's parent-death signal (SIGKILL when the direct parent exits: the sweep
+    itself, or the fork server) and a daemon thread that waits on a pidfd of ``pid``
+    (or, without pidfds, checks it every :data:`WATCH_SECONDS`) and calls ``os._exit``.
+    """
+    with contextlib.suppress(OSError, AttributeError):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    if not _alive(pid):
+        os._exit(1)
+
+    def wait():
+        try:
+            fd = os.pidfd_open(pid)
+        except (OSError, AttributeError):
+            fd = None
+        while True:
+            if fd is not None:
+                select.select([fd], [], [])  # readable once the process has exited
+                os._exit(1)
+            threading.Event().wait(WATCH_SECONDS)
+            if not _alive(pid):
+                os._exit(1)
+
+    threading.Thread(target=wait, name="hertzshock-watch-parent", daemon=True).start()
+
+
+#: The reaper: a small process that outlives the sweep's and kills what it started. It
+#: scans /proc every REAP_SECONDS for the sweep's descendants (PID and start time), and
+#: once the sweep's process is gone (its own parent changed) it kills the last ones seen.
+REAP_SECONDS = 0.25
+_REAPER = r"""
+import os, signal, sys, time
+parent, period = int(sys.argv[1]), float(sys.argv[2])
+def table():
+    rows = {}
+    for e in os.listdir("/proc"):
+        if e.isdigit():
+            try:
+                with open(f"/proc/{e}/stat") as f:
+                    st = f.read()
+            except OSError:
+                continue
+            rest = st[st.rindex(")") + 2:].split()
+            rows[int(e)] = (int(rest[1]), rest[19])
+    return rows
+known = {}
+while os.getppid() == parent:
+    rows = table()
+    tree, grew = {parent}, True
+    while grew:
+        grew = False
+        for pid, (ppid, start) in rows.items():
+            if ppid in tree and pid not in tree and pid != os.getpid():
+                tree.add(pid)
+                known[pid] = start
+                grew = True
+    known = {pid: start for pid, start in known.items() if pid in rows}
+    time.sleep(period)
+rows = table()
+for pid, start in known.items():
+    if pid in rows and rows[pid][1] == start:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+"""
+
+
+@contextlib.contextmanager
+def reaper():
+    """Within the block, a process that kills every process this one started (pool
+    workers, the fork server, the resource tracker, Dask's) if this one dies first,
+    SIGKILL included; stopped at the end of the block."""
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-S", "-c", _REAPER, str(os.getpid()),
+                             str(REAP_SECONDS)], stdin=subprocess.DEVNULL,
+                            close_fds=True, start_new_session=False)
+    try:
+        yield proc
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def _worker_init(parent: int):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    watch_parent(parent)
 
 
 class _Env:
@@ -136,11 +242,16 @@ class Pool:
             proc.join(timeout=5)
 
     def run(self, tasks):
+        with reaper():
+            yield from self._run(tasks)
+
+    def _run(self, tasks):
         pending = deque(tasks)
         attempts: dict[str, int] = {}
         while pending:
             executor = ProcessPoolExecutor(self.workers, mp_context=self._context(),
-                                           initializer=_ignore_sigint)
+                                           initializer=_worker_init,
+                                           initargs=(os.getpid(),))
             running: dict = {}
             broken = False
             try:
@@ -175,6 +286,18 @@ class Pool:
                         pending.appendleft(task)
 
 
+def _watch_plugin(pid: int):
+    """A Dask worker plugin running :func:`watch_parent` in every worker process (also
+    those restarted later)."""
+    from distributed import WorkerPlugin
+
+    class WatchParent(WorkerPlugin):
+        def setup(self, worker):
+            watch_parent(pid)
+
+    return WatchParent()
+
+
 class Dask:
     """Dask distributed: ``scheduler`` is ``"local"`` (start a LocalCluster of ``workers``
     processes, one thread each) or the address of a running scheduler; its workers must
@@ -207,7 +330,10 @@ class Dask:
                                        processes=True, silence_logs=logging.ERROR,
                                        scheduler_kwargs={"dashboard": False,
                                                          "dashboard_address": ":0"})
-            return Client(cluster), cluster
+            client = Client(cluster)
+            # a LocalCluster's worker processes end with this one (SIGKILL included)
+            client.register_plugin(_watch_plugin(os.getpid()), name="hertzshock-watch-parent")
+            return client, cluster
         try:
             return Client(self.scheduler, timeout=self.timeout), None
         except (OSError, TimeoutError) as exc:
@@ -216,12 +342,16 @@ class Dask:
                              "'local'") from None
 
     def run(self, tasks):
-        from distributed import as_completed
-        from distributed.scheduler import KilledWorker
-
         tasks = list(tasks)
         if not tasks:
             return
+        with reaper():
+            yield from self._run(tasks)
+
+    def _run(self, tasks):
+        from distributed import as_completed
+        from distributed.scheduler import KilledWorker
+
         client, cluster = self._client()
         futures = {}
         try:
