@@ -39,10 +39,10 @@ BASELINE = ROOT / "benchmarks" / "baseline.json"
 TOLERANCE = 0.25
 #: the modules run, in order: (key, module whose ``main(argv)`` prints JSON lines, argv)
 MODULES = (
-    ("lattice", "lattice.bench", ["--json"]),
-    ("continuum", "continuum.bench", []),
-    ("fv", "continuum.fv.bench", []),
-    ("sweep", "compare.sweeps.bench", []),
+    ("lattice", "benchmarks.lattice_bench", ["--json"]),
+    ("continuum", "benchmarks.continuum_bench", []),
+    ("fv", "benchmarks.fv_bench", []),
+    ("sweep", "benchmarks.sweep_bench", []),
 )
 
 

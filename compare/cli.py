@@ -16,8 +16,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-BENCHES = {"lattice": "lattice.bench", "continuum": "continuum.bench",
-           "fv": "continuum.fv.bench"}
+BENCHES = {"lattice": "benchmarks.lattice_bench", "continuum": "benchmarks.continuum_bench",
+           "fv": "benchmarks.fv_bench"}
 #: Commands that own their argument parsing (module entry points).
 PASSTHROUGH = {"shock-time": "continuum.shock_time.cli", "demo": "compare.demo"}
 

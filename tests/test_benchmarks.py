@@ -3,28 +3,17 @@
 Synthetic records only: the real benchmarks take minutes and never run here.
 """
 
-import importlib.util
 import json
 import math
-import sys
 from pathlib import Path
 
 import pytest
 
-from lattice.bench import FIXED_STEP
+from benchmarks import run
+from benchmarks.lattice_bench import FIXED_STEP
 
 ROOT = Path(__file__).resolve().parents[1]
 
-
-def _load_runner():
-    spec = importlib.util.spec_from_file_location("benchmarks_run", ROOT / "benchmarks/run.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
-run = _load_runner()
 
 # What a full run measures (the sizes and exponents of lattice.bench.main, full mode).
 SIZES = [1000, 4096, 10_000, 100_000, 1_000_000]

@@ -2,7 +2,7 @@
 
 import json
 
-from continuum.bench import main
+from benchmarks.continuum_bench import main
 
 
 def test_bench_prints_json_lines(capsys):

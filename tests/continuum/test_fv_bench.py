@@ -4,8 +4,8 @@ import json
 
 import numpy as np
 
+from benchmarks import fv_bench as bench
 from continuum import Flux
-from continuum.fv import bench
 
 
 def test_fv_bench_throughput_records(monkeypatch, capsys):

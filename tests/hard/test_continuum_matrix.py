@@ -18,6 +18,7 @@ import pathlib
 import numpy as np
 import pytest
 
+from benchmarks.hard_continuum_matrix import FAST, THETA, Case, Record, cases, run_case, violations
 from continuum import (
     SOLVERS,
     CFLError,
@@ -31,7 +32,6 @@ from continuum import (
     shock_time,
     solve,
 )
-from continuum.hard import FAST, THETA, Case, Record, cases, run_case, violations
 
 DOC = pathlib.Path(__file__).resolve().parents[2] / "docs" / "hard-continuum.md"
 

@@ -13,26 +13,17 @@ from __future__ import annotations
 
 import importlib.util
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from benchmarks import hard_lattice_matrix as M
 from lattice import DOP853, Chain, Hertz, IncompleteRunError, State, simulate
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _load(name: str):
-    spec = importlib.util.spec_from_file_location(name, ROOT / f"benchmarks/{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
-M = _load("hard_lattice_matrix")
 
 #: The fast slice: the easy case, the paper's sensitive case, the hardest stiffness
 #: (p = 0.2 in the sonic vacuum at amplitude 1e-8), the strongest hardening, a nearly

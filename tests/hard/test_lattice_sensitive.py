@@ -9,8 +9,6 @@ in that regime, and (slow) the convergence claims themselves.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -22,13 +20,6 @@ from compare.scores import SCORES, robust_scores
 
 ROOT = Path(__file__).resolve().parents[2]
 
-
-def _load(name: str):
-    spec = importlib.util.spec_from_file_location(name, ROOT / f"benchmarks/{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
 
 
 # -- the registry ---------------------------------------------------------------------------
@@ -90,7 +81,7 @@ def test_robust_quantities_converge_where_the_profile_does_not():
     Second order means the differences between successive dt shrink 4-fold; the
     pointwise max difference does not shrink at all (ratio ~1), although at t = 30 the
     same runs converge."""
-    H = _load("hard_lattice")
+    from benchmarks import hard_lattice as H
     dts = (0.005, 0.0025, 0.00125, 0.000625)
     times = (30.0, 100.0)
     runs = H.refinement(d0=0.001, dts=dts, times=times, record=H.RECORD)

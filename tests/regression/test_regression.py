@@ -1,19 +1,15 @@
-"""Results of small fixed runs against the stored ``data/*.npz`` (``cases.py`` rebuilds).
+"""Results of small fixed runs against the stored ``data/*.npz``.
+
+``benchmarks/regression_cases.py`` defines the runs and rebuilds the files.
 
 Relative tolerance 1e-9 of the largest value: far below any method's error, far above
 the last-bit differences a numpy or numba upgrade may bring.
 """
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-_spec = importlib.util.spec_from_file_location("regression_cases",
-                                               Path(__file__).with_name("cases.py"))
-cases = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(cases)
+from benchmarks import regression_cases as cases
 
 RTOL = 1e-9
 

@@ -15,11 +15,11 @@ from functools import partial
 
 import numpy as np
 
-from .chain import Chain
-from .integrators import DOP853, INTEGRATORS, Composition, get_integrator
-from .laws import Hertz
-from .simulate import _System, simulate
-from .state import State
+from lattice.chain import Chain
+from lattice.integrators import DOP853, INTEGRATORS, Composition, get_integrator
+from lattice.laws import Hertz
+from lattice.simulate import _System, simulate
+from lattice.state import State
 
 FIXED_STEP = [name for name, cls in INTEGRATORS.items() if issubclass(cls, Composition)]
 

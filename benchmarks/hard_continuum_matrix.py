@@ -32,13 +32,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import errors
-from .exact import _excess
-from .flux import CappedFlux, Flux
-from .fv.grid import Grid
-from .profiles import Sech, Step
-from .shock_time import shock_time
-from .solve import SOLVERS, get_solver
+from continuum import errors
+from continuum.exact import _excess
+from continuum.flux import CappedFlux, Flux
+from continuum.fv.grid import Grid
+from continuum.profiles import Sech, Step
+from continuum.shock_time import shock_time
+from continuum.solve import SOLVERS, get_solver
 
 __all__ = [
     "AMPLITUDES", "DELTA0", "FAST", "P", "Case", "Record", "cases", "run_case", "table",

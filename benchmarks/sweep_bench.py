@@ -24,9 +24,9 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from .engine import run_sweep
-from .executors import Dask, Pool
-from .spec import Sweep
+from compare.sweeps.engine import run_sweep
+from compare.sweeps.executors import Dask, Pool
+from compare.sweeps.spec import Sweep
 
 BENCH_SWEEP = """
 name = "bench20"
@@ -79,12 +79,16 @@ def _time_here(text: str, name: str) -> float:
 def _time(quick: bool, name: str) -> float:
     """One sweep on executor ``name`` in a fresh process: every executor starts cold
     (the pool its fork server, Dask its cluster), as ``hertzshock sweep`` does."""
+    import os
     import subprocess
     import sys
 
-    argv = [sys.executable, "-m", "compare.sweeps.bench", "--one", name,
+    root = str(Path(__file__).resolve().parents[1])
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        filter(None, [root, os.environ.get("PYTHONPATH")]))}
+    argv = [sys.executable, "-m", "benchmarks.sweep_bench", "--one", name,
             *(["--quick"] if quick else [])]
-    done = subprocess.run(argv, capture_output=True, text=True, check=False)
+    done = subprocess.run(argv, capture_output=True, text=True, check=False, env=env)
     if done.returncode != 0:
         raise RuntimeError(f"bench sweep on {name} failed: {done.stderr.strip()[-500:]}")
     return float(done.stdout.strip().splitlines()[-1])

@@ -17,11 +17,11 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from .characteristics import characteristic_profile
-from .flux import Flux
-from .lax_oleinik import lax_oleinik
-from .profiles import Sech
-from .shock_time import shock_time
+from continuum.characteristics import characteristic_profile
+from continuum.flux import Flux
+from continuum.lax_oleinik import lax_oleinik
+from continuum.profiles import Sech
+from continuum.shock_time import shock_time
 
 __all__ = ["main"]
 

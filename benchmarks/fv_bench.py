@@ -23,11 +23,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..flux import Flux
-from ..profiles import Sech
-from ..shock_time import shock_time
-from ..solve import solve
-from .grid import Grid
+from continuum.flux import Flux
+from continuum.fv.grid import Grid
+from continuum.profiles import Sech
+from continuum.shock_time import shock_time
+from continuum.solve import solve
 
 __all__ = ["main", "run"]
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-DATA = Path(__file__).with_name("data")
+DATA = Path(__file__).resolve().parents[1] / "tests" / "regression" / "data"
 
 
 def _pulse(chain, p, d0, a=0.01, b=0.3, c=60.0):
