@@ -42,11 +42,12 @@ test-all: $(STAMP) browser
 
 # Every target's ratio side by side, against benchmarks/baseline.json (~4 min here);
 # `make bench BENCH_ARGS=--quick` for the smoke run (~2 min). Raw records: $(OUT)/bench-*.jsonl.
+# The benchmarks package is the checkout's (not installed): the repository on the path.
 bench: $(STAMP)
-	$(BIN)/python benchmarks/run.py --out $(OUT)/bench.json $(BENCH_ARGS)
+	PYTHONPATH=$(CURDIR) $(BIN)/hertzshock bench all --out $(OUT)/bench.json $(BENCH_ARGS)
 
 lint: $(STAMP)
-	$(BIN)/ruff check lattice continuum compare tests
+	$(BIN)/ruff check lattice continuum compare benchmarks tests
 
 clean:
 	rm -rf $(VENV) $(OUT) *.egg-info .pytest_cache

@@ -1,6 +1,6 @@
 """Benchmarks of the continuum kernels against their targets, as JSON lines.
 
-``python -m continuum.bench [--quick]`` prints one JSON object per line:
+``hertzshock bench continuum [--quick]`` prints one JSON object per line:
 ``shock_time`` (median time per call, target < 10 ms), ``characteristic_profile``
 (points per second on 1e6 points, target >= 1e6) and ``lax_oleinik`` (seconds for 4096
 points after breaking, target < 0.2 s), each with ``ok`` saying whether the target is
@@ -9,7 +9,6 @@ met. Medians over repeats, wall-clock ``time.perf_counter``.
 
 from __future__ import annotations
 
-import argparse
 import json
 import statistics
 import time
@@ -17,6 +16,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from benchmarks import parser
 from continuum.characteristics import characteristic_profile
 from continuum.flux import Flux
 from continuum.lax_oleinik import lax_oleinik
@@ -64,13 +64,10 @@ def run(quick: bool = False) -> list[dict]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the benchmark records as JSON lines; returns 0."""
-    ap = argparse.ArgumentParser(prog="python -m continuum.bench", description=__doc__)
+    ap = parser("continuum", __doc__)
     ap.add_argument("--quick", action="store_true", help="fewer repeats, 1e5 points")
     args = ap.parse_args(argv)
     for record in run(quick=args.quick):
         print(json.dumps(record))
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

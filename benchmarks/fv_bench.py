@@ -1,6 +1,6 @@
 """Finite-volume benchmarks, as JSON lines: throughput of every method and time to equal error.
 
-``python -m continuum.fv.bench [--quick]`` (``hertzshock bench fv``) prints
+``hertzshock bench fv [--quick]`` prints
 
 * ``fv.throughput``: cell updates per second (``steps * cells / seconds``, compile time
   excluded, best of the repeats) of every finite-volume method of
@@ -17,12 +17,12 @@ All lines of one run are measured side by side in one process.
 
 from __future__ import annotations
 
-import argparse
 import json
 from collections.abc import Sequence
 
 import numpy as np
 
+from benchmarks import parser
 from continuum.flux import Flux
 from continuum.fv.grid import Grid
 from continuum.profiles import Sech
@@ -134,13 +134,10 @@ def run(quick: bool = False) -> list[dict]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the benchmark records as JSON lines; returns 0."""
-    ap = argparse.ArgumentParser(prog="python -m continuum.fv.bench", description=__doc__)
+    ap = parser("fv", __doc__)
     ap.add_argument("--quick", action="store_true", help="one repeat, fewer sizes")
     args = ap.parse_args(argv)
     for record in run(quick=args.quick):
         print(json.dumps(record), flush=True)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

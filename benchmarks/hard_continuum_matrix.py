@@ -8,7 +8,7 @@ bounds derived from the method (:func:`violations`), or it raises a typed error 
 remedy. The tests (``tests/hard/test_continuum_matrix.py``) assert both; the table of
 ``docs/hard-continuum.md`` is written by
 
-    python -m continuum.hard --out docs/hard-continuum.md
+    hertzshock bench hard-continuum --out docs/hard-continuum.md
 
 Set-up of a case (all states are ``Y``, the strain above the precompression):
 
@@ -23,7 +23,6 @@ Set-up of a case (all states are ``Y``, the strain above the precompression):
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import sys
@@ -32,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from benchmarks import parser
 from continuum import errors
 from continuum.exact import _excess
 from continuum.flux import CappedFlux, Flux
@@ -461,8 +461,8 @@ def _write(path: str, text: str) -> None:
 
 
 def main(argv=None) -> int:
-    """``python -m continuum.hard [--fast] [--methods ...] [--out FILE]``."""
-    ap = argparse.ArgumentParser(prog="python -m continuum.hard", description=__doc__)
+    """``hertzshock bench hard-continuum [--fast] [--methods ...] [--out FILE]``."""
+    ap = parser("hard-continuum", __doc__)
     ap.add_argument("--fast", action="store_true", help="only the fast slice")
     ap.add_argument("--methods", nargs="*", choices=list(SOLVERS))
     ap.add_argument("--out", help="write the Markdown table here (default: stdout)")
@@ -486,7 +486,7 @@ def main(argv=None) -> int:
         pypde=BUDGET["pypde"],
         bounds="\n".join(["| invariant | methods | bound |", "| --- | --- | --- |"]
                          + [f"| {a} | {b} | {c} |" for a, b, c in BOUNDS]),
-        cmd="python -m continuum.hard" + (" --fast" if args.fast else "")
+        cmd="hertzshock bench hard-continuum" + (" --fast" if args.fast else "")
         + " --out docs/hard-continuum.md")
     text = head + table(records)
     if args.records:
@@ -557,6 +557,3 @@ right-hand-side evaluations, n the cells):
 """
 
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

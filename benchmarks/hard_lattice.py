@@ -7,9 +7,9 @@ each re-closure is an impact with unbounded stiffness (:math:`F' = p x^{p-1}`).
 
 Run from the repository root::
 
-    .venv/bin/python benchmarks/hard_lattice.py            # full (~7 min, dop853 ~6 of it)
-    .venv/bin/python benchmarks/hard_lattice.py --quick    # no dop853 part (~15 s)
-    .venv/bin/python benchmarks/hard_lattice.py --json out/hard_lattice.json
+    hertzshock bench sensitive-lattice            # full (~7 min, dop853 ~6 of it)
+    hertzshock bench sensitive-lattice --quick    # no dop853 part (~15 s)
+    hertzshock bench sensitive-lattice --json out/hard_lattice.json
 
 It prints
 
@@ -30,15 +30,14 @@ numbers are in ``docs/hard-lattice.md``.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+from benchmarks import parser
 from lattice import DOP853, Chain, Hertz, State, Verlet, simulate
 
 SITES = 1200
@@ -167,7 +166,7 @@ def _fmt_row(cells, width=10):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = parser("sensitive-lattice", __doc__)
     ap.add_argument("--quick", action="store_true", help="skip the dop853 part (c)")
     ap.add_argument("--json", type=Path, help="write every number to this JSON file")
     args = ap.parse_args(argv)
@@ -235,6 +234,3 @@ def main(argv=None) -> int:
             tmp.write_text(json.dumps(report, indent=1, default=float) + "\n")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

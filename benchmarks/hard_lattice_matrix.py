@@ -13,7 +13,7 @@ or ``ValueError`` whose text is kept.
 
 Run from the repository root (writes ``docs/hard-lattice.md``'s table)::
 
-    .venv/bin/python benchmarks/hard_lattice_matrix.py --markdown out/hard_matrix.md
+    hertzshock bench hard-lattice --markdown out/hard_matrix.md
 
 ``tests/hard/test_lattice_matrix.py`` runs the same cases (:func:`run_case`) and asserts
 the bounds of :func:`energy_bound`.
@@ -21,15 +21,14 @@ the bounds of :func:`energy_bound`.
 
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from benchmarks import parser
 from lattice import INTEGRATORS, Chain, Hertz, State, simulate
 from lattice.errors import LatticeError
 from lattice.integrators import Auto, Composition
@@ -286,7 +285,7 @@ def markdown(outcomes) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description="the lattice hard-case matrix")
+    ap = parser("hard-lattice", __doc__)
     ap.add_argument("--markdown", type=Path, help="write the table here")
     ap.add_argument("--p", type=float, nargs="*", help="only these p")
     ap.add_argument("--integrators", nargs="*", choices=INTEGRATOR_NAMES,
@@ -314,6 +313,3 @@ def main(argv=None) -> int:
             tmp.write_text(markdown(outcomes), encoding="utf-8")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

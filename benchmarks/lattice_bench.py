@@ -1,20 +1,20 @@
 """Lattice benchmarks: throughput against ``np.power``, cost scaling in N, and the time
 each integrator needs for a matching final error.
 
-``python -m lattice.bench [--quick] [--json]`` prints one line per measurement.  Times
+``hertzshock bench lattice [--quick] [--json]`` prints one line per measurement.  Times
 are medians over repeats, and every ratio is measured side by side in this process
 (the machines are noisy: never compare a lone absolute time across runs).
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from functools import partial
 
 import numpy as np
 
+from benchmarks import parser
 from lattice.chain import Chain
 from lattice.integrators import DOP853, INTEGRATORS, Composition, get_integrator
 from lattice.laws import Hertz
@@ -120,7 +120,7 @@ def bench_matching_error(cases, emit, sites=400, t_end=30.0):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m lattice.bench", description=__doc__)
+    ap = parser("lattice", __doc__)
     ap.add_argument("--quick", action="store_true", help="fewer sizes (a smoke run)")
     ap.add_argument("--json", action="store_true", help="one JSON object per line")
     args = ap.parse_args(argv)
@@ -139,6 +139,3 @@ def main(argv=None) -> int:
     bench_matching_error([(1.5, 0.01), (0.5, 0.001)], emit)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,7 +1,8 @@
 """The regression cases: small runs whose results are stored in ``data/*.npz``.
 
-``python tests/regression/cases.py`` rebuilds the files (after a deliberate change of
-numerics, say why in the commit); ``test_regression.py`` compares against them.
+``hertzshock bench regression-data`` rebuilds the files in ``tests/regression/data``
+(after a deliberate change of numerics, say why in the commit);
+``tests/regression/test_regression.py`` compares against them.
 """
 
 from __future__ import annotations
@@ -56,8 +57,18 @@ def compute(name: str) -> dict:
     return fn(*args)
 
 
-if __name__ == "__main__":
+def main(argv=None) -> int:
+    """Rebuild every stored result (``hertzshock bench regression-data``); returns 0."""
+    from benchmarks import parser
+    from compare._io import atomic_path
+
+    ap = parser("regression-data", __doc__)
+    ap.add_argument("--only", nargs="+", choices=list(CASES), metavar="CASE",
+                    help="rebuild only these cases (default: all)")
+    args = ap.parse_args(argv)
     DATA.mkdir(exist_ok=True)
-    for name in CASES:
-        np.savez_compressed(DATA / f"{name}.npz", **compute(name))
+    for name in args.only or CASES:
+        with atomic_path(DATA / f"{name}.npz") as tmp, open(tmp, "wb") as fh:
+            np.savez_compressed(fh, **compute(name))
         print(f"wrote {DATA / name}.npz")
+    return 0

@@ -1,9 +1,9 @@
 #!/usr/bin/env python
 """All of hertzshock's performance targets in one run, compared with a committed baseline.
 
-``python benchmarks/run.py [--quick] [--update-baseline] [--out FILE]`` runs the four
-bench modules (``lattice.bench``, ``continuum.bench``, ``continuum.fv.bench``,
-``compare.sweeps.bench``) in this one process, reduces their JSON records to named
+``hertzshock bench all [--quick] [--update-baseline] [--out FILE]`` (``make bench``) runs
+the four bench modules (``benchmarks.lattice_bench``, ``continuum_bench``, ``fv_bench``,
+``sweep_bench``) in this one process, reduces their JSON records to named
 *ratios* (dimensionless numbers measured side by side in this run, never a lone absolute
 time; the continuum kernels' times appear only divided by their fixed targets), checks
 each against its target and against ``benchmarks/baseline.json``, prints a table and
@@ -438,15 +438,16 @@ def update_baseline(path: Path, mode: str, entry: dict) -> None:
     """Replace ``mode``'s entry in the baseline file, keeping the other mode's."""
     data = json.loads(path.read_text()) if path.exists() else {}
     data["about"] = ("Ratios of a real run of benchmarks/run.py on the machine below; "
-                     "rewrite with `python benchmarks/run.py --update-baseline [--quick]`.")
+                     "rewrite with `hertzshock bench all --update-baseline [--quick]`.")
     data.setdefault("modes", {})[mode] = entry
     write_atomic(path, json.dumps(data, indent=1, sort_keys=False) + "\n")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run, reduce, compare, print, write; returns 0 (benchmarks inform, they do not gate)."""
-    ap = argparse.ArgumentParser(prog="python benchmarks/run.py",
-                                 description=__doc__.split("\n\n")[0])
+    from benchmarks import parser
+
+    ap = parser("all", __doc__)
     ap.add_argument("--quick", action="store_true", help="each module's --quick (~2 min)")
     ap.add_argument("--update-baseline", action="store_true",
                     help=f"write this run's ratios as the baseline of its mode ({BASELINE})")
@@ -503,7 +504,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(summary(rows))
     return 0
 
-
-if __name__ == "__main__":
-    sys.path.insert(0, str(ROOT))
-    raise SystemExit(main())

@@ -1,7 +1,7 @@
 """Benchmark: one 20-point sweep on one pool worker, two pool workers and a Dask
 LocalCluster of two workers, side by side in one run.
 
-``python -m compare.sweeps.bench [--repeats R] [--quick]`` prints JSON lines: one per
+``hertzshock bench sweep [--repeats R] [--quick]`` prints JSON lines: one per
 timed run (``sweep.run``) and one summary (``sweep.executors``) with the medians and the
 two ratios the issue sets targets for: ``pool2_vs_pool1`` (>= 1.7) and ``dask_over_pool``
 (<= 1.15).  It also measures the machine's ``capacity``: how many processes' worth of
@@ -24,6 +24,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from benchmarks import parser
 from compare.sweeps.engine import run_sweep
 from compare.sweeps.executors import Dask, Pool
 from compare.sweeps.spec import Sweep
@@ -86,7 +87,7 @@ def _time(quick: bool, name: str) -> float:
     root = str(Path(__file__).resolve().parents[1])
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         filter(None, [root, os.environ.get("PYTHONPATH")]))}
-    argv = [sys.executable, "-m", "benchmarks.sweep_bench", "--one", name,
+    argv = [sys.executable, "-m", "compare.cli", "bench", "sweep", "--one", name,
             *(["--quick"] if quick else [])]
     done = subprocess.run(argv, capture_output=True, text=True, check=False, env=env)
     if done.returncode != 0:
@@ -95,8 +96,7 @@ def _time(quick: bool, name: str) -> float:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m compare.sweeps.bench",
-                                 description=__doc__.splitlines()[0])
+    ap = parser("sweep", __doc__)
     ap.add_argument("--repeats", type=int, default=2, help="runs of each executor")
     ap.add_argument("--quick", action="store_true", help="8 points, one repeat")
     ap.add_argument("--one", choices=list(EXECUTORS), help=argparse.SUPPRESS)
@@ -130,6 +130,3 @@ def main(argv: Sequence[str] | None = None) -> int:
           flush=True)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,44 +1,149 @@
 """The ``hertzshock`` command line: thin, it parses, calls the public API, writes files.
 
-``reproduce``, ``run``, ``sweep``, ``shock-time``, ``converge``, ``work-precision``,
-``methods``, ``bench lattice|continuum|fv`` and ``demo``.  Bad input gives one clear line on stderr
-and exit code 2, a failed run one line and exit code 1, never a traceback.
+The one argument parser of the project: ``reproduce``, ``run``, ``converge``,
+``work-precision``, ``sweep``, ``methods``, ``shock-time``, ``demo`` and ``bench`` (the
+tools of the ``benchmarks`` package of a source checkout). Each subcommand is a small
+``_add_<name>`` function (its arguments) and a ``_<name>`` function (its work). Bad input
+gives one clear line on stderr and exit code 2, a failed run one line and exit code 1,
+never a traceback. ``-v`` / ``-q`` set the level of the ``lattice``, ``continuum``,
+``compare`` and ``benchmarks`` loggers (the library logs, it does not print).
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
 import importlib
 import json
+import logging
 import os
+import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-BENCHES = {"lattice": "benchmarks.lattice_bench", "continuum": "benchmarks.continuum_bench",
-           "fv": "benchmarks.fv_bench"}
-#: Commands that own their argument parsing (module entry points).
-PASSTHROUGH = {"shock-time": "continuum.shock_time.cli", "demo": "compare.demo"}
+__all__ = ["Parser", "main", "parser", "plain"]
+
+PROG = "hertzshock"
+#: The loggers ``-v`` / ``-q`` configure: the packages' own (``logging.getLogger(__name__)``).
+LOGGERS = ("lattice", "continuum", "compare", "benchmarks")
+log = logging.getLogger(__name__)
+
+DESCRIPTION = """\
+Discrete generalized-Hertzian chains against their quasi-continuum: run scenes, sweeps,
+convergence and work-precision studies, predict shock times, list the methods.
+
+Exit codes: 0 done, 1 a run failed, 2 bad input, 130 interrupted."""
+
+_ROLE = re.compile(r":(?:func|class|mod|data|attr|meth|obj|exc|ref|math):`~?([^`]*)`")
+_LITERAL = re.compile(r"``([^`]*)``")
+_TICKS = re.compile(r"`([^`]*)`")
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse with its errors on one line (no usage block): ``prog: error: ...``."""
+def plain(text: str | None) -> str | None:
+    """``text`` without reStructuredText markup (roles, literals, ``::`` blocks markers).
+
+    Help texts are read in a terminal: ``:func:`x``` and ````x```` become ``x``, a
+    paragraph ending in ``::`` ends in ``:``, and ``.. directive::`` lines go.
+    """
+    if text is None:
+        return None
+    text = _TICKS.sub(r"\1", _LITERAL.sub(r"\1", _ROLE.sub(r"\1", text)))
+    lines = [line for line in text.splitlines() if not line.lstrip().startswith(".. ")]
+    return "\n".join(line[:-1] if line.endswith("::") else line for line in lines)
+
+
+class _Formatter(argparse.HelpFormatter):
+    """Wraps each paragraph of a description on its own; keeps indented or bulleted ones
+    (examples, lists) as written."""
+
+    def _fill_text(self, text, width, indent):
+        import textwrap
+
+        out = []
+        for para in textwrap.dedent(text).strip("\n").split("\n\n"):
+            if any(line.startswith((" ", "*", "-")) for line in para.splitlines()):
+                out.append(textwrap.indent(para, indent))
+            else:
+                out.append(textwrap.fill(" ".join(para.split()), width,
+                                         initial_indent=indent, subsequent_indent=indent))
+        return "\n\n".join(out)
+
+
+class Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` with one-line errors and plain-text help.
+
+    Errors print ``prog: error: message (see `prog --help`)`` and exit with code 2 (no
+    usage block); descriptions and epilogs are shown as plain text (:func:`plain`),
+    paragraph by paragraph. Subparsers are of this class too, and the ``benchmarks`` tools
+    build theirs from it, so no global patching of argparse is needed.
+    """
+
+    def __init__(self, *args, description=None, epilog=None, **kwargs):
+        kwargs.setdefault("formatter_class", _Formatter)
+        super().__init__(*args, description=plain(description), epilog=plain(epilog),
+                         **kwargs)
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
 
 
-@contextlib.contextmanager
-def _one_line_errors():
-    """The delegated modules (bench, demo) build plain argparse parsers: while one runs,
-    their usage errors are one line too (``ArgumentParser.error``, restored on exit)."""
-    original = argparse.ArgumentParser.error
-    argparse.ArgumentParser.error = _Parser.error
+class _Stderr(logging.StreamHandler):
+    """A handler writing to the current ``sys.stderr`` (captured streams included)."""
+
+    @property
+    def stream(self):
+        return sys.stderr
+
+    @stream.setter
+    def stream(self, value):  # StreamHandler.__init__ sets it; the property wins
+        pass
+
+
+def _configure_logging(verbose: int, quiet: bool) -> list:
+    """Level and handler of :data:`LOGGERS`; returns what :func:`_restore_logging` undoes."""
+    if verbose and quiet:
+        raise ValueError("`--verbose` and `--quiet` exclude each other; allowed: one of them")
+    level = (logging.ERROR if quiet else logging.WARNING if not verbose
+             else logging.INFO if verbose == 1 else logging.DEBUG)
+    handler = _Stderr()
+    handler.setFormatter(logging.Formatter(f"{PROG}: %(message)s"))
+    saved = []
+    for name in LOGGERS:
+        logger = logging.getLogger(name)
+        saved.append((logger, logger.level, logger.propagate))
+        logger.setLevel(level)
+        logger.addHandler(handler)
+        logger.propagate = False
+    return [handler, saved]
+
+
+def _restore_logging(state: list) -> None:
+    handler, saved = state
+    for logger, level, propagate in saved:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+        logger.propagate = propagate
+
+
+def _version() -> str:
+    import importlib.metadata as md
+
     try:
-        yield
-    finally:
-        argparse.ArgumentParser.error = original
+        return md.version("hertzshock")
+    except md.PackageNotFoundError:
+        return "unknown (not installed)"
+
+
+def _emit(args, data, text: str) -> None:
+    """Print ``data`` as JSON with ``--json``, else ``text`` unless ``--quiet``."""
+    if args.json:
+        print(json.dumps(data, indent=2))
+    elif not args.quiet:
+        print(text)
+
+
+def _progress(args) -> bool:
+    return not (args.json or args.quiet)
 
 
 def _out(path) -> Path:
@@ -54,6 +159,92 @@ def _out(path) -> Path:
     return out
 
 
+def _same_scene(out: Path, scene, force: bool) -> str | None:
+    """Whether ``scene``'s report may go into ``out``; what it replaces (or None).
+
+    An empty or missing folder takes any scene (None). A folder whose ``scene.toml`` is
+    this scene's is overwritten (``"same scene"``). Anything else (another scene's
+    report, files of unknown origin) is refused with a ``ValueError`` unless ``force``
+    (then ``"<name> (--force)"``). Entries whose names start with a dot (locks, staging
+    folders) do not count.
+    """
+    from .scene import Scene, SceneError
+
+    if not out.is_dir() or not any(not p.name.startswith(".") for p in out.iterdir()):
+        return None
+    written = out / "scene.toml"
+    other = "files that are not a scene report"
+    if written.is_file():
+        try:
+            before = Scene.from_toml(written.read_text(encoding="utf-8"), source=str(written))
+        except (OSError, SceneError):
+            before = None
+        if before is not None and before.to_toml() == scene.to_toml():
+            return "same scene"
+        if before is None:
+            other = f"a scene.toml that is not a valid scene ({written})"
+        elif before.name == scene.name:
+            other = f"the report of a different scene also named {scene.name!r}"
+        else:
+            other = f"the report of another scene ({before.name})"
+    if force:
+        return f"{other} (--force)"
+    raise ValueError(f"`--out` = {str(out)!r} holds {other}; allowed: an empty folder, the "
+                     f"report of the same scene ({scene.name}), or --force to write over it")
+
+
+# --------------------------------------------------------------------------- subcommands
+
+
+def _add_common(ap: argparse.ArgumentParser, top: bool = False) -> None:
+    """``-v`` / ``-q`` on the top parser and on every subcommand (either place works)."""
+    default = {} if top else {"default": argparse.SUPPRESS}
+    ap.add_argument("-v", "--verbose", action="count", **({"default": 0} if top else default),
+                    help="log more to stderr: -v what is done, -vv debugging detail")
+    ap.add_argument("-q", "--quiet", action="store_true",
+                    **({"default": False} if top else default),
+                    help="only errors on stderr: no progress bars, no summary line")
+
+
+def _subcommand(sub, name: str, **kwargs) -> Parser:
+    """A subcommand's parser; it takes ``-v`` / ``-q`` too (after its name)."""
+    common = Parser(add_help=False)
+    _add_common(common)
+    ap = sub.add_parser(name, parents=[common], **kwargs)
+    ap.set_defaults(parser_=ap)  # the parser that reports this subcommand's leftovers
+    return ap
+
+
+def _add_json(ap: argparse.ArgumentParser, what: str) -> None:
+    ap.add_argument("--json", action="store_true",
+                    help=f"print {what} as JSON on stdout instead of text")
+
+
+def _add_out(ap: argparse.ArgumentParser, **kwargs) -> None:
+    kwargs.setdefault("default", "out")
+    kwargs.setdefault("help", "output folder, created if missing (default: out)")
+    ap.add_argument("--out", **kwargs)
+
+
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: an integer >= 1")
+    return value
+
+
+def _add_methods(sub) -> None:
+    m = _subcommand(sub, "methods", help="list the registered methods, scores and detectors",
+                       description="List the lattice integrators, the continuum solvers "
+                                   "(with their order), the scores and the shock "
+                                   "detectors, one per line.")
+    _add_json(m, "a list of {family, name, order} objects")
+    m.set_defaults(func=_methods)
+
+
 def _methods(args) -> int:
     from continuum.solve import SOLVERS
     from lattice import INTEGRATORS
@@ -67,12 +258,42 @@ def _methods(args) -> int:
     rows += [{"family": family, "name": name, "order": None}
              for family, kind in (("score", "scores"), ("shock detector", "detectors"))
              for name in names(kind)]
-    if args.json:
-        print(json.dumps(rows, indent=2))
-    else:
-        for r in rows:
-            order = "" if r["order"] is None else f"order {r['order']}"
-            print(f"{r['family']:<22} {r['name']:<18} {order}")
+    text = "\n".join(f"{r['family']:<22} {r['name']:<18} "
+                     + ("" if r["order"] is None else f"order {r['order']}") for r in rows)
+    _emit(args, rows, text)
+    return 0
+
+
+def _add_run(sub) -> None:
+    s = _subcommand(
+        sub, "run", help="run a scene (a TOML file or a built-in name) and write its report",
+        description="Run one scene: the lattice, the continuum methods it names, the "
+                    "scores and the shock times; write report.md, report.html, "
+                    "scores.json, fields.nc, the figures and the resolved scene.toml "
+                    "into --out.\n\nA non-empty --out is refused unless it holds the "
+                    "report of the same scene (then it is overwritten, and the summary "
+                    "says so) or --force is given.",
+        epilog="Built-in scenes: hertzshock run --list.")
+    s.add_argument("scene", nargs="?", help="a scene file (TOML) or a built-in scene name")
+    s.add_argument("--list", action="store_true",
+                   help="list the built-in scenes, one line each, and run nothing")
+    _add_out(s)
+    s.add_argument("--force", action="store_true",
+                   help="write into a non-empty --out that holds another scene's report "
+                        "(its files are overwritten, other files are left)")
+    s.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
+    _add_json(s, "the summary (files written, shock times, seconds), or the plan or the "
+                 "list,")
+    s.set_defaults(func=_run)
+
+
+def _list_scenes(args) -> int:
+    from .scene import Scene, builtin_scenes
+
+    rows = [{"name": name, "description": Scene.load(name).description}
+            for name in builtin_scenes()]
+    width = max(len(r["name"]) for r in rows)
+    _emit(args, rows, "\n".join(f"{r['name']:<{width}}  {r['description']}" for r in rows))
     return 0
 
 
@@ -81,35 +302,77 @@ def _run(args) -> int:
     from .run import run
     from .scene import Scene
 
+    if args.list:
+        return _list_scenes(args)
+    if args.scene is None:
+        raise ValueError("the following arguments are required: scene (a scene file or a "
+                         "built-in name: hertzshock run --list)")
     scene = Scene.load(args.scene)
     if args.dry_run:
         points = scene.points()
         lines = [line for pt in points for line in plan(pt).describe()]
-        print(json.dumps(lines, indent=2) if args.json else "\n".join(lines))
+        _emit(args, lines, "\n".join(lines))
         return 0
     if scene.is_sweep:
         raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock sweep` (or "
                          "--dry-run to see its points)")
     out = _out(args.out)
+    replaced = _same_scene(out, scene, args.force)
+    log.info("running scene %s into %s", scene.name, out)
     result = run(scene)
     paths = result.write(out)
+    for stage, seconds in result.timings.items():
+        log.info("%s: %.2f s", stage, seconds)
     summary = {"scene": scene.name, "written": [str(p) for p in paths],
+               "replaced": replaced,
                "shock": None if result.shock is None else {
                    "predicted": result.shock.predicted, **result.shock.numerical},
                "seconds": result.timings.get("total")}
-    print(json.dumps(summary, indent=2) if args.json else
-          f"{scene.name}: wrote {len(paths)} files to {args.out}")
+    note = f" (overwrote {replaced})" if replaced else ""
+    _emit(args, summary, f"{scene.name}: wrote {len(paths)} files to {args.out}{note}")
     return 0
+
+
+def _add_reproduce(sub) -> None:
+    r = _subcommand(sub, "reproduce", help="the paper's figures 1-4 and a shock-time table",
+                       description="Run every panel of the paper's figures 1-2 and the "
+                                   "sweeps of figures 3-4; write one combined report.")
+    r.add_argument("--quick", action="store_true", help="coarser, fewer sweep points")
+    _add_out(r)
+    r.add_argument("--workers", type=_positive_int, default=1,
+                   help="processes for the sweeps of Figs 3-4 (default: 1, this process)")
+    _add_json(r, "the list of files written")
+    r.set_defaults(func=_reproduce)
 
 
 def _reproduce(args) -> int:
     from .reproduce import reproduce
 
-    paths = reproduce(_out(args.out), quick=args.quick, progress=not args.json,
+    paths = reproduce(_out(args.out), quick=args.quick, progress=_progress(args),
                       workers=args.workers)
-    print(json.dumps([str(p) for p in paths]) if args.json else
-          f"wrote {len(paths)} files to {args.out}")
+    _emit(args, [str(p) for p in paths], f"wrote {len(paths)} files to {args.out}")
     return 0
+
+
+def _add_studies(sub) -> None:
+    for name, levels, text in (("converge", 4, "convergence study of a scene's methods"),
+                               ("work-precision", 5, "work-precision charts of a scene")):
+        c = _subcommand(sub, name, help=f"{text} (Markdown, CSV, log-log PNG)",
+                           description=f"The {text}: every method at resolutions of ratio "
+                                       "2, errors against the exact solution, observed "
+                                       "orders; Markdown, CSV and log-log PNG in --out.")
+        c.add_argument("scene", help="a TOML file or a built-in scene name")
+        c.add_argument("--methods", nargs="+", help="solver/integrator names (default: all)")
+        c.add_argument("--levels", type=int, default=levels,
+                       help=f"resolutions per series, ratio 2 (default: {levels})")
+        _add_out(c)
+        _add_json(c, "the list of files written")
+        if name == "work-precision":
+            c.add_argument("--repeats", type=int, default=3,
+                           help="runs per resolution, minimum time kept (default: 3)")
+            c.add_argument("--no-shock-time", action="store_true",
+                           help="skip the cost-of-knowing-T_s chart")
+        c.set_defaults(func=_study)
 
 
 def _study(args) -> int:
@@ -129,84 +392,16 @@ def _study(args) -> int:
         shock = None if args.no_shock_time else shock_time_costs(args.scene)
         paths = study_report.write_work_precision(result, out, shock=shock,
                                                   meta={"scene": args.scene})
-    print(json.dumps([str(p) for p in paths]) if args.json else
-          f"{args.scene}: wrote {len(paths)} files to {args.out}")
+    _emit(args, [str(p) for p in paths], f"{args.scene}: wrote {len(paths)} files to "
+                                         f"{args.out}")
     return 0
 
 
-def _positive_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        value = None
-    if value is None or value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: an integer >= 1")
-    return value
-
-
-def _sweep(args) -> int:
-    from .sweeps import Sweep, SweepInterrupted, run_sweep
-
-    sweep = Sweep.load(args.sweep)
-    if args.dry_run:
-        points = [{"point": pt.index, "key": pt.key[:16], **pt.values} for pt in sweep.points()]
-        print(json.dumps(points, indent=2) if args.json else
-              "\n".join(f"{pt['point']}: " + ", ".join(f"{k} = {v}" for k, v in pt.items()
-                                                      if k not in ("point", "key"))
-                        for pt in points))
-        return 0
-    try:
-        result = run_sweep(sweep, _out(args.out), workers=args.workers,
-                           scheduler=args.scheduler, retry_failed=args.retry_failed,
-                           progress=not args.json)
-    except SweepInterrupted as exc:
-        print(f"hertzshock: {exc}", file=sys.stderr)
-        return 130
-    summary = {k: v for k, v in result.manifest().items() if k != "versions"}
-    print(json.dumps(summary, indent=2) if args.json else
-          f"{sweep.name}: {result.stored} of {result.unique} points stored in {args.out} "
-          f"({result.computed} computed, {result.reused} reused, {result.failed} failed; "
-          f"{result.seconds:.1f} s on {result.executor})")
-    if result.failed:
-        print(f"hertzshock: {result.failed} point(s) failed; their errors are in "
-              f"{Path(args.out) / 'summary.csv'} (`--retry-failed` computes them again)",
-              file=sys.stderr)
-        return 1
-    return 0
-
-
-def parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog="hertzshock", description=__doc__)
-    sub = ap.add_subparsers(dest="command", required=True)
-    r = sub.add_parser("reproduce", help="the paper's figures 1-4 and a shock-time table")
-    r.add_argument("--quick", action="store_true", help="coarser, fewer sweep points")
-    r.add_argument("--out", default="out", help="output folder (default: out)")
-    r.add_argument("--workers", type=_positive_int, default=1,
-                   help="processes for the sweeps of Figs 3-4 (default: 1, this process)")
-    r.add_argument("--json", action="store_true")
-    r.set_defaults(func=_reproduce)
-    s = sub.add_parser("run", help="run a scene (a TOML file or a built-in name)")
-    s.add_argument("scene")
-    s.add_argument("--out", default="out", help="output folder (default: out)")
-    s.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
-    s.add_argument("--json", action="store_true")
-    s.set_defaults(func=_run)
-    for name, levels, text in (("converge", 4, "convergence study of a scene's methods"),
-                               ("work-precision", 5, "work-precision charts of a scene")):
-        c = sub.add_parser(name, help=f"{text} (Markdown, CSV, log-log PNG)")
-        c.add_argument("scene", help="a TOML file or a built-in scene name")
-        c.add_argument("--methods", nargs="+", help="solver/integrator names (default: all)")
-        c.add_argument("--levels", type=int, default=levels,
-                       help=f"resolutions per series, ratio 2 (default: {levels})")
-        c.add_argument("--out", default="out", help="output folder (default: out)")
-        c.add_argument("--json", action="store_true")
-        if name == "work-precision":
-            c.add_argument("--repeats", type=int, default=3,
-                           help="runs per resolution, minimum time kept (default: 3)")
-            c.add_argument("--no-shock-time", action="store_true",
-                           help="skip the cost-of-knowing-T_s chart")
-        c.set_defaults(func=_study)
-    w = sub.add_parser("sweep", help="a parameter sweep: one record per point, resumable")
+def _add_sweep(sub) -> None:
+    w = _subcommand(sub, "sweep", help="a parameter sweep: one record per point, resumable",
+                       description="Run a sweep: one stored record per point (run again, "
+                                   "only the missing points are computed), summaries in "
+                                   "--out.")
     w.add_argument("sweep", help="a sweep file, or a scene with [sweep] (e.g. fig3a)")
     w.add_argument("--out", required=True, help="output folder (records and summaries)")
     w.add_argument("--workers", type=_positive_int, default=None,
@@ -217,52 +412,212 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--retry-failed", action="store_true",
                    help="compute again the points stored as failed")
     w.add_argument("--dry-run", action="store_true", help="list the points, run nothing")
-    w.add_argument("--json", action="store_true")
+    _add_json(w, "the manifest (or the points with --dry-run)")
     w.set_defaults(func=_sweep)
-    m = sub.add_parser("methods", help="list the registered methods")
-    m.add_argument("--json", action="store_true")
-    m.set_defaults(func=_methods)
-    for name in PASSTHROUGH:
-        sub.add_parser(name, add_help=False, help=f"see `hertzshock {name} --help`")
-    b = sub.add_parser("bench", add_help=False,
-                       help=f"benchmarks: bench {'|'.join(BENCHES)} (JSON lines)")
-    b.add_argument("target", choices=list(BENCHES))
+
+
+def _sweep(args) -> int:
+    from .sweeps import Sweep, SweepInterrupted, run_sweep
+
+    sweep = Sweep.load(args.sweep)
+    if args.dry_run:
+        points = [{"point": pt.index, "key": pt.key[:16], **pt.values} for pt in sweep.points()]
+        _emit(args, points,
+              "\n".join(f"{pt['point']}: " + ", ".join(f"{k} = {v}" for k, v in pt.items()
+                                                      if k not in ("point", "key"))
+                        for pt in points))
+        return 0
+    try:
+        result = run_sweep(sweep, _out(args.out), workers=args.workers,
+                           scheduler=args.scheduler, retry_failed=args.retry_failed,
+                           progress=_progress(args))
+    except SweepInterrupted as exc:
+        print(f"{PROG}: {exc}", file=sys.stderr)
+        return 130
+    summary = {k: v for k, v in result.manifest().items() if k != "versions"}
+    _emit(args, summary,
+          f"{sweep.name}: {result.stored} of {result.unique} points stored in {args.out} "
+          f"({result.computed} computed, {result.reused} reused, {result.failed} failed; "
+          f"{result.seconds:.1f} s on {result.executor})")
+    if result.failed:
+        print(f"{PROG}: {result.failed} point(s) failed; their errors are in "
+              f"{Path(args.out) / 'summary.csv'} (`--retry-failed` computes them again)",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def _add_shock_time(sub) -> None:
+    s = _subcommand(
+        sub, "shock-time", help="the predicted shock time of the sech pulse Y0 = a sech(b X)",
+        description="Predicted shock (breaking) time of the quasi-continuum from the "
+                    "pulse Y0 = a sech(b X): T_s in continuum units, t_s = T_s / eps in "
+                    "lattice time, the breaking characteristic's X0, the breaking "
+                    "position and any degeneracy (p < 1 at delta0 = 0: tail-dominated, "
+                    "use --theta).")
+    s.add_argument("--p", type=float, required=True, help="contact exponent p > 0")
+    s.add_argument("--delta0", type=float, required=True, help="precompression >= 0")
+    s.add_argument("--a", type=float, default=0.01, help="pulse amplitude (default 0.01)")
+    s.add_argument("--b", type=float, default=0.3, help="pulse inverse width (default 0.3)")
+    s.add_argument("--eps", type=float, default=1.0,
+                   help="long-wave scale, t = T / eps (default 1)")
+    s.add_argument("--theta", type=float, default=None,
+                   help="amplitude restriction 0 < theta < 1 (min over Y0 >= theta a)")
+    s.add_argument("--direction", type=int, default=1,
+                   help="+1 right-moving (default), -1 left-moving")
+    _add_json(s, "one object (p, delta0, direction, a, b, eps, theta, T_s, t_s, x0, "
+                 "position, degenerate, reason; null for an infinite time)")
+    s.set_defaults(func=_shock_time)
+
+
+def _finite_or_none(value: float | None) -> float | None:
+    import math
+
+    return value if value is None or math.isfinite(value) else None
+
+
+def _shock_time(args) -> int:
+    from continuum import Flux, Sech, shock_time
+
+    if not args.eps > 0 or args.eps == float("inf"):
+        raise ValueError(f"`eps` must be positive and finite, got {args.eps!r}")
+    flux = Flux(p=args.p, delta0=args.delta0, direction=args.direction)
+    pred = shock_time(flux, Sech(a=args.a, b=args.b), theta=args.theta)
+    t_s = pred.lattice_time(args.eps)
+    record = {
+        "p": flux.p, "delta0": flux.delta0, "direction": flux.direction,
+        "a": args.a, "b": args.b, "eps": args.eps, "theta": args.theta,
+        "T_s": _finite_or_none(pred.time), "t_s": _finite_or_none(t_s), "x0": pred.x0,
+        "position": pred.position, "degenerate": pred.degenerate, "reason": pred.reason,
+    }
+    lines = [f"T_s = {pred.time:.10g} (continuum)   "
+             f"t_s = T_s / eps = {t_s:.10g} (lattice, eps = {args.eps:g})"]
+    if pred.x0 is not None:
+        lines.append(f"X0 = {pred.x0:.10g}   breaking position = {pred.position:.10g}")
+    lines.append(f"degenerate: {'yes' if pred.degenerate else 'no'}")
+    if pred.reason:
+        lines.append(f"note: {pred.reason}")
+    if args.json:
+        print(json.dumps(record))
+    else:
+        print("\n".join(lines))
+    return 0
+
+
+def _add_demo(sub) -> None:
+    d = _subcommand(sub, "demo", help="space-time strain of the paper's p = 1.5 pulse",
+                       description="The paper's figure 1, right column: the chain for "
+                                   "d0 = 0, 0.001, 0.01 from the right-moving sech pulse "
+                                   "(a = 0.01, b = 0.3, eps = 1); writes "
+                                   "spacetime_p1.5.png and spacetime_p1.5.nc.")
+    _add_out(d)
+    _add_json(d, "the list of files written")
+    d.set_defaults(func=_demo)
+
+
+def _demo(args) -> int:
+    from .demo import run as demo
+
+    paths = demo(_out(args.out))
+    _emit(args, [str(p) for p in paths], "\n".join(f"wrote {p}" for p in paths))
+    return 0
+
+
+def _tools() -> dict | None:
+    """The ``benchmarks`` package's tools (name -> Tool), or None where it is absent.
+
+    The package lives in the source repository beside the library and is not in the
+    wheel: an installed ``hertzshock`` does not have it.
+    """
+    try:
+        module = importlib.import_module("benchmarks")
+    except ImportError:
+        return None
+    return getattr(module, "TOOLS", None)  # None: some other package named benchmarks
+
+
+NO_TOOLS = ("the benchmarks package is not available: it is part of the source "
+            "repository, not of the installed package; run from a checkout with it on "
+            "the path (make bench, or PYTHONPATH=. hertzshock bench ...)")
+
+
+def _add_bench(sub) -> None:
+    tools = _tools()
+    listing = ("" if tools is None else "Tools:\n" + "\n".join(
+        f"  {name:<18} {tool.summary}" for name, tool in tools.items()))
+    b = _subcommand(
+        sub, "bench", help="benchmarks, hard-case matrices, doc generators (a checkout's)",
+        description="Run one tool of the benchmarks package (a source checkout's, not "
+                    "installed with the package). Each has its own options: hertzshock "
+                    "bench TOOL --help.",
+        epilog=listing or NO_TOOLS)
+    b.add_argument("tool", metavar="TOOL", nargs=None if tools else "?",
+                   choices=list(tools) if tools else None, help="the tool to run (below)")
+    b.add_argument("args", nargs=argparse.REMAINDER, metavar="...",
+                   help="the tool's own options")
+    b.set_defaults(func=_bench)
+
+
+def _bench(args) -> int:
+    tools = _tools()
+    if tools is None:
+        print(f"{PROG} bench: error: {NO_TOOLS}", file=sys.stderr)
+        return 2
+    return importlib.import_module(tools[args.tool].module).main(args.args)
+
+
+# --------------------------------------------------------------------------- entry point
+
+SUBCOMMANDS = (_add_reproduce, _add_run, _add_studies, _add_sweep, _add_methods,
+               _add_shock_time, _add_demo, _add_bench)
+
+
+def parser() -> Parser:
+    """The ``hertzshock`` argument parser (every subcommand)."""
+    ap = Parser(prog=PROG, description=DESCRIPTION,
+                epilog="Each command's options: hertzshock command --help.")
+    ap.add_argument("--version", action="version", version=f"{PROG} {_version()}")
+    _add_common(ap, top=True)
+    sub = ap.add_subparsers(dest="command", required=True, metavar="command")
+    for add in SUBCOMMANDS:
+        add(sub)
     return ap
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``); the exit code."""
     from continuum.errors import ContinuumError
     from lattice.errors import LatticeError
 
     from .sweeps import SweepFailed
 
     argv = list(sys.argv[1:] if argv is None else argv)
-    ap = parser()
-    command, rest = (argv[0], argv[1:]) if argv else ("", [])  # none: argparse says so
+    logging_state = None
     try:
-        if command in PASSTHROUGH:
-            with _one_line_errors():
-                return importlib.import_module(PASSTHROUGH[command]).main(rest)
-        if command == "bench" and rest and rest[0] in BENCHES:
-            with _one_line_errors():
-                return importlib.import_module(BENCHES[rest[0]]).main(rest[1:])
-        args = ap.parse_args(argv)
+        ap = parser()
+        args, extra = ap.parse_known_args(argv)
+        if extra:  # said by the subcommand's parser: its name and its --help
+            getattr(args, "parser_", ap).error(f"unrecognized arguments: {' '.join(extra)}")
+        logging_state = _configure_logging(args.verbose, args.quiet)
         return args.func(args)
-    except SystemExit as exc:  # argparse: 0 for --help, 2 for bad arguments
+    except SystemExit as exc:  # argparse: 0 for --help / --version, 2 for bad arguments
         return int(exc.code or 0)
     except (ValueError, TypeError) as exc:
-        print(f"hertzshock: error: {exc}", file=sys.stderr)
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except (LatticeError, ContinuumError, SweepFailed) as exc:
-        print(f"hertzshock: run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        print(f"{PROG}: run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
     except OSError as exc:  # an output folder or file that cannot be written
         where = f": {exc.filename}" if exc.filename else ""
-        print(f"hertzshock: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        print(f"{PROG}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("hertzshock: interrupted", file=sys.stderr)
+        print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if logging_state is not None:
+            _restore_logging(logging_state)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """The demo: space-time strain of the paper's p = 1.5 pulse (its figure 1, right column).
 
-``python -m compare.demo --out out/`` runs the chain for d0 = 0, 0.001, 0.01 from the
+``hertzshock demo --out out/`` runs the chain for d0 = 0, 0.001, 0.01 from the
 right-moving sech pulse (a = 0.01, b = 0.3, eps = 1) and writes
 
 * ``spacetime_p1.5.png``: strain contours over (n, t) with the predicted shock time;
@@ -9,9 +9,7 @@ right-moving sech pulse (a = 0.01, b = 0.3, eps = 1) and writes
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -81,16 +79,3 @@ def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
     with atomic_path(nc) as tmp:
         merged.to_netcdf(tmp)
     return [png, nc]
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m compare.demo", description=__doc__)
-    ap.add_argument("--out", default="out", help="output folder (default: out)")
-    args = ap.parse_args(argv)
-    for path in run(Path(args.out)):
-        print(f"wrote {path}")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

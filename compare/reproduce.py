@@ -9,6 +9,7 @@ shock times (its lattice run stops once every detector tripped).
 
 from __future__ import annotations
 
+import logging
 import time as _time
 from pathlib import Path
 
@@ -19,6 +20,7 @@ __all__ = ["PANELS", "SWEEPS", "reproduce", "shock_table"]
 
 PANELS = ("fig1a", "fig1b", "fig1c", "fig2a", "fig2b", "fig2c")
 SWEEPS = ("fig3a", "fig3b", "fig4a", "fig4b")
+log = logging.getLogger(__name__)
 
 
 def _quick(scene: Scene) -> Scene:
@@ -84,7 +86,6 @@ def reproduce(out, quick: bool = False, progress: bool = False,
     table = shock_table(quick=quick, progress=progress, out=Path(out) / "sweeps",
                         workers=workers)
     paths = write_reproduce_report(sections, table, Path(out))
-    if progress:
-        print(f"reproduce: {len(sections)} scenes, {len(table)} sweep points in "
-              f"{_time.perf_counter() - start:.1f} s")
+    log.info("reproduce: %d scenes, %d sweep points in %.1f s", len(sections), len(table),
+             _time.perf_counter() - start)
     return paths

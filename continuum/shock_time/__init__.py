@@ -1,12 +1,9 @@
-"""Predicted shock (breaking) time: the computation and its command-line entry point.
+"""Predicted shock (breaking) time: :func:`shock_time` and :class:`ShockPrediction`.
 
-``shock_time`` and ``ShockPrediction`` live in :mod:`.prediction`; ``main`` (the
-argument parsing behind ``python -m continuum.shock_time``) in :mod:`.cli`. This is a
-package rather than a module so that ``python -m`` runs ``__main__`` without
-re-importing the module that the ``continuum`` package has already imported.
+The computation lives in :mod:`.prediction`; the command line is ``hertzshock
+shock-time`` (:mod:`compare.cli`).
 """
 
-from .cli import main
 from .prediction import ShockPrediction, shock_time
 
-__all__ = ["ShockPrediction", "main", "shock_time"]
+__all__ = ["ShockPrediction", "shock_time"]

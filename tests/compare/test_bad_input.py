@@ -491,7 +491,9 @@ CLI_BAD = [
     (["converge", "fig1a", "--out", "{bad}"], r"`--out` .* is not a folder"),
     (["work-precision", "fig1a", "--levels", "1", "--out", "{tmp}/w"], r"`levels` .*got 1"),
     (["bench", "nosuch"], r"invalid choice: 'nosuch'"),
-    (["bench"], r"the following arguments are required: target"),
+    (["bench"], r"the following arguments are required: TOOL"),
+    (["run", "--out", "{tmp}/out"], r"required: scene \(a scene file .*hertzshock run --list"),
+    (["run", "fig1b", "-v", "-q"], r"`--verbose` and `--quiet` exclude each other"),
     (["no-such-command"], r"invalid choice: 'no-such-command'"),
 ]
 
@@ -506,14 +508,17 @@ def test_cli_bad_argument_exits_2_one_line(argv, match, tmp_path, bad_scene, cap
 
 @pytest.mark.parametrize("argv", [["bench", "lattice", "--nope"], ["bench", "fv", "--nope"],
                                   ["bench", "continuum", "--nope"], ["demo", "--nope"],
-                                  ["demo", "--out"]])
-def test_cli_delegated_parsers_exit_2_one_line(argv, capsys):
+                                  ["demo", "--out"], ["bench", "hard-continuum", "--nope"]])
+def test_cli_tool_and_demo_parsers_exit_2_one_line(argv, capsys):
     import argparse
 
     line = _one_error_line(capsys, main(argv))
+    prog = " ".join(["hertzshock", *argv[:2 if argv[0] == "bench" else 1]])
+    assert line.startswith(f"{prog}: error: "), line
     assert re.search(r"error: (unrecognized arguments: --nope|argument --out: expected one "
-                     r"argument) \(see `python -m .* --help`\)$", line), line
-    assert argparse.ArgumentParser.error is not compare_cli._Parser.error  # restored
+                     rf"argument) \(see `{prog} --help`\)$", line), line
+    # the one-line errors come from a subclass; argparse itself is never patched
+    assert vars(argparse.ArgumentParser)["error"] is not vars(compare_cli.Parser)["error"]
 
 
 def test_cli_no_command_is_one_line(capsys):

@@ -1,7 +1,8 @@
 """Hard cases of every continuum method stay numerically stable (issue 8, continuum half).
 
-The matrix of :mod:`continuum.hard`: p in {0.2 .. 5}, delta0 in {0 .. 1}, amplitudes
-1e-8 .. 1, sech pulses up to 10 T_s and Riemann steps, for every method of SOLVERS. A
+The matrix of :mod:`benchmarks.hard_continuum_matrix`: p in {0.2 .. 5}, delta0 in
+{0 .. 1}, amplitudes 1e-8 .. 1, sech pulses up to 10 T_s and Riemann steps, for every
+method of SOLVERS. A
 case finishes with its invariants within bounds derived from the method (mass to
 rounding for the periodic finite volumes, to the exact potential's tolerance for the
 exact methods; TV non-increasing and the data's range kept for the monotone / TVD
@@ -182,7 +183,7 @@ def test_hard_continuum_matrix(case):
 
 def test_hard_continuum_doc_is_the_current_matrix():
     text = DOC.read_text()
-    assert "python -m continuum.hard --out docs/hard-continuum.md" in text
+    assert "hertzshock bench hard-continuum --out docs/hard-continuum.md" in text
     assert f"({len(cases())} cases," in text
     for method in SOLVERS:
         assert f"| {method} |" in text
