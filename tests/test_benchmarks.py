@@ -15,7 +15,7 @@ from benchmarks.lattice_bench import FIXED_STEP
 ROOT = Path(__file__).resolve().parents[1]
 
 
-# What a full run measures (the sizes and exponents of lattice.bench.main, full mode).
+# What a full run measures (the sizes and exponents of benchmarks.lattice_bench.main, full mode).
 SIZES = [1000, 4096, 10_000, 100_000, 1_000_000]
 EXPONENTS = [1.5, 0.5, 2.3]
 FV_RATIOS = {"muscl_vs_clawpack_fortran_burgers_p3": 1.0,

@@ -43,7 +43,7 @@ _WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
 
 #: A LocalCluster's workers run long numerical tasks: the statistical profiler (a stack
 #: sample every 10 ms) and the 20 ms event-loop tick cost them 30 % of their time on
-#: these machines, measured (compare.sweeps.bench); the workers inherit the settings.
+#: these machines, measured (benchmarks/sweep_bench.py); the workers inherit the settings.
 #: Saturation 1: a worker holds only the task it runs, the rest wait at the scheduler,
 #: so the long points at a sweep's end are not queued behind each other on one worker.
 _LOCAL_DASK_CONFIG = {"distributed.worker.profile.enabled": False,

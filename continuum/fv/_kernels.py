@@ -1,6 +1,6 @@
 """Compiled loops of the finite-volume schemes (numba), one per algorithm.
 
-Measured on this machine (see :mod:`continuum.bench`): numpy's SIMD ``np.power`` is
+Measured on this machine (see ``benchmarks/continuum_bench.py``): numpy's SIMD ``np.power`` is
 about 4x faster than numba's scalar ``x ** c``, so the flux ``f`` is evaluated by numpy
 on whole arrays, while the reconstruction (limiters are scalar functions inlined into
 the loop, ~2 ns per interface against ~30 ns for the numpy expressions) and the Osher
