@@ -256,13 +256,18 @@ def lax_oleinik(
 def shocks(
     flux: Flux,
     profile: Profile,
-    t: float,
-    x: np.ndarray,
     *,
+    x: np.ndarray,
+    t: float,
     theta: float | None = None,
     jump_tol: float = 1e-9,
 ) -> Shocks:
     """Locate the shocks of the entropy solution at time ``t`` within the span of ``x``.
+
+    Called as ``shocks(flux, profile, x=x, t=t)``: the same arguments, in the same order,
+    as :func:`lax_oleinik` and :func:`~continuum.characteristics.characteristic_profile`,
+    passed by name (a positional call, as the earlier ``(t, x)`` order was, is refused
+    with a ``TypeError`` rather than read with the two swapped).
 
     Adjacent points of ``x`` whose minimizing branches differ bracket a branch switch;
     it is located by bisection to rounding, and kept as a shock if its one-sided states
@@ -273,10 +278,10 @@ def shocks(
     ----------
     flux, profile, theta
         As in :func:`lax_oleinik` (speeds and the Lax check use the capped flux).
-    t : float
-        Time ``T >= 0``.
     x : array_like, shape (n,)
         Search grid, finite; two shocks between neighbouring points count as one.
+    t : float
+        Time ``T >= 0``.
     jump_tol : float
         Relative jump below which a switch is not a shock, ``0 < jump_tol < 1``.
 

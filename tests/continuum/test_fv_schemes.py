@@ -132,7 +132,7 @@ def test_fv_shock_position_is_within_three_cells(method, options, p):
     field = _run(method, cells, "post", options, 1, p)
     grid = _post_grid(cells, 1, p)
     t = 2.0 * _t_s(p)
-    found = shocks(_flux(p=p), PROFILE, t, np.linspace(grid.x_min, grid.x_max, 2001))
+    found = shocks(_flux(p=p), PROFILE, x=np.linspace(grid.x_min, grid.x_max, 2001), t=t)
     assert len(found) == 1
     mid = 0.5 * (found.left[0] + found.right[0])
     u, x = field.strain[0], grid.centers

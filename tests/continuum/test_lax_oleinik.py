@@ -41,11 +41,11 @@ def test_lax_oleinik_shock_moves_at_rankine_hugoniot_speed(p, d0, direction):
     flux, prof = Flux(p=p, delta0=d0, direction=direction), Sech()
     t = 1.5 * shock_time(flux, prof).time
     x = np.linspace(*_window(flux, prof, t, reach=60.0), 1501)
-    now = shocks(flux, prof, t, x)
+    now = shocks(flux, prof, x=x, t=t)
     assert len(now) == 1 and bool(now.entropy[0])
     errors = []
     for dt in (1e-2 * t, 1e-3 * t):
-        ahead, behind = shocks(flux, prof, t + dt, x), shocks(flux, prof, t - dt, x)
+        ahead, behind = shocks(flux, prof, x=x, t=t + dt), shocks(flux, prof, x=x, t=t - dt)
         speed = (ahead.position - behind.position) / (2 * dt)
         errors.append(abs(speed[0] / now.speed[0] - 1))
     # central difference: error = dt^2 x''' / 6, so it must fall by ~100 and be small
@@ -57,7 +57,7 @@ def test_lax_oleinik_shock_moves_at_rankine_hugoniot_speed(p, d0, direction):
 def test_lax_oleinik_shock_satisfies_lax_entropy_condition(p, d0, direction):
     flux, prof = Flux(p=p, delta0=d0, direction=direction), Sech()
     t = 3.0 * shock_time(flux, prof).time
-    found = shocks(flux, prof, t, np.linspace(*_window(flux, prof, t), 2001))
+    found = shocks(flux, prof, x=np.linspace(*_window(flux, prof, t), 2001), t=t)
     assert len(found) == 1
     ql, qr, s = found.left[0], found.right[0], found.speed[0]
     assert flux.df(ql) > s > flux.df(qr)
@@ -68,7 +68,7 @@ def test_lax_oleinik_shock_satisfies_lax_entropy_condition(p, d0, direction):
 
 def _integral(flux, prof, t, theta=None):
     lo, hi = _window(flux, prof, t, theta=theta)
-    cuts = shocks(flux, prof, t, np.linspace(lo, hi, 4001), theta=theta).position
+    cuts = shocks(flux, prof, x=np.linspace(lo, hi, 4001), t=t, theta=theta).position
     edges = np.concatenate([[lo], cuts, [hi]])
     nodes, weights = np.polynomial.legendre.leggauss(16)
     total = 0.0
@@ -113,7 +113,7 @@ def test_lax_oleinik_linear_flux_translates_and_has_no_shocks():
     flux, prof = Flux(p=1.0, delta0=0.01), Sech()
     x = np.linspace(-10, 10, 21)
     np.testing.assert_allclose(lax_oleinik(flux, prof, x, 5.0), prof(x - 5.0), rtol=1e-15)
-    assert len(shocks(flux, prof, 5.0, x)) == 0
+    assert len(shocks(flux, prof, x=x, t=5.0)) == 0
 
 
 def test_lax_oleinik_rejects_bad_input():
@@ -125,4 +125,22 @@ def test_lax_oleinik_rejects_bad_input():
     with pytest.raises(ValueError, match=r"`theta` must satisfy 0 < theta < 1"):
         lax_oleinik(flux, Sech(), [0.0], 1.0, theta=0.0)
     with pytest.raises(ValueError, match=r"`jump_tol` must satisfy 0 < jump_tol < 1"):
-        shocks(flux, Sech(), 1.0, [0.0, 1.0], jump_tol=2.0)
+        shocks(flux, Sech(), x=[0.0, 1.0], t=1.0, jump_tol=2.0)
+
+
+def test_pointwise_exact_solutions_share_one_signature():
+    """(flux, profile, x, t) for all three; shocks takes x and t by name only, so its
+    earlier positional order (t, x) is a TypeError, not a silently swapped call."""
+    import inspect
+
+    from continuum import characteristic_profile
+
+    for fn in (lax_oleinik, characteristic_profile, shocks):
+        assert list(inspect.signature(fn).parameters)[:4] == ["flux", "profile", "x", "t"]
+    flux, prof, x = Flux(p=1.5, delta0=0.01), Sech(), np.linspace(-50.0, 250.0, 601)
+    t = 2.0 * shock_time(flux, prof).time
+    found = shocks(flux, prof, x=x, t=t)
+    assert len(found) == 1
+    with pytest.raises(TypeError, match=r"positional argument"):
+        shocks(flux, prof, t, x)
+    assert np.array_equal(lax_oleinik(flux, prof, x=x, t=t), lax_oleinik(flux, prof, x, t))

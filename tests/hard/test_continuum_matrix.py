@@ -1,12 +1,12 @@
 """Hard cases of every continuum method stay numerically stable (issue 8, continuum half).
 
-The matrix of :mod:`benchmarks.hard_continuum_matrix`: p in {0.2 .. 5}, delta0 in
-{0 .. 1}, amplitudes 1e-8 .. 1, sech pulses up to 10 T_s and Riemann steps, for every
-method of SOLVERS. A case finishes with its invariants within bounds derived from the
-method (mass to rounding for the periodic finite volumes, to the exact potential's
-tolerance for the exact methods; TV non-increasing and the data's range kept for the monotone / TVD
-methods and the entropy solution; delta0 + Y >= 0 where promised; finite values; every
-requested time), or it raises a typed error whose message names the cause and the
+The matrix of :mod:`benchmarks.hard_continuum_matrix`: p in {0.2 .. 5}, delta0 in {0 ..
+1}, amplitudes 1e-8 .. 1, sech pulses up to 10 T_s and Riemann steps, for every method
+of SOLVERS. A case finishes with its invariants within bounds derived from the method
+(mass to rounding for the periodic finite volumes, to the exact potential's tolerance
+for the exact methods; TV non-increasing and the data's range kept for the monotone /
+TVD methods and the entropy solution; delta0 + Y >= 0 where promised; finite values;
+every requested time), or it raises a typed error whose message names the cause and the
 remedy. The full matrix is ``slow``; the fast suite runs a slice of every method and
 every kind of outcome, and checks that the checks themselves can fail.
 """
