@@ -279,8 +279,8 @@ def _add_run(sub) -> None:
                    help="list the built-in scenes, one line each, and run nothing")
     _add_out(s)
     s.add_argument("--force", action="store_true",
-                   help="write into a non-empty --out that holds another scene's report "
-                        "(its files are overwritten, other files are left)")
+                   help="write into a non-empty --out that holds something else (another "
+                        "scene's report, other files): its contents are replaced")
     s.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
     _add_json(s, "the summary (files written, shock times, seconds), or the plan or the "
                  "list,")

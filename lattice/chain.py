@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _validate as check
-from .laws import ForceLaw
+from .laws import LAWS, ForceLaw
 
 __all__ = ["BOUNDARIES", "Chain"]
 
@@ -63,7 +63,8 @@ class Chain:
     def __post_init__(self):
         if not isinstance(self.law, ForceLaw):
             raise TypeError(f"`law` must be a lattice force law, got {type(self.law).__name__} "
-                            f"{check.show(self.law)}; allowed: Hertz, Linear, FPUT, Toda")
+                            f"{check.show(self.law)}; allowed: "
+                            f"{', '.join(cls.__name__ for cls in LAWS.values())}")
         if isinstance(self.sites, bool) or not isinstance(self.sites, (int, np.integer)):
             raise TypeError(f"`sites` must be an integer, got {self.sites!r}")
         if self.sites < 3:
