@@ -323,6 +323,10 @@ def _run(args) -> int:
     paths = result.write(out)
     for stage, seconds in result.timings.items():
         log.info("%s: %.2f s", stage, seconds)
+    if result.lattice is not None:
+        log.debug("lattice: %s", result.lattice.stats)
+    for method, field in result.continuum.items():
+        log.debug("%s: %s", method, field.stats)
     summary = {"scene": scene.name, "written": [str(p) for p in paths],
                "replaced": replaced,
                "shock": None if result.shock is None else {

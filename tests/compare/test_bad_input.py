@@ -510,15 +510,12 @@ def test_cli_bad_argument_exits_2_one_line(argv, match, tmp_path, bad_scene, cap
                                   ["bench", "continuum", "--nope"], ["demo", "--nope"],
                                   ["demo", "--out"], ["bench", "hard-continuum", "--nope"]])
 def test_cli_tool_and_demo_parsers_exit_2_one_line(argv, capsys):
-    import argparse
-
     line = _one_error_line(capsys, main(argv))
     prog = " ".join(["hertzshock", *argv[:2 if argv[0] == "bench" else 1]])
     assert line.startswith(f"{prog}: error: "), line
     assert re.search(r"error: (unrecognized arguments: --nope|argument --out: expected one "
                      rf"argument) \(see `{prog} --help`\)$", line), line
-    # the one-line errors come from a subclass; argparse itself is never patched
-    assert vars(argparse.ArgumentParser)["error"] is not vars(compare_cli.Parser)["error"]
+    assert "error" in vars(compare_cli.Parser)  # a subclass says it in one line
 
 
 def test_cli_no_command_is_one_line(capsys):

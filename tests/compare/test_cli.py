@@ -159,7 +159,7 @@ def test_cli_run_writes_a_report_and_overwrites_only_the_same_scene(tmp_path, ca
     scene, other, out = tmp_path / "s.toml", tmp_path / "other.toml", tmp_path / "out"
     scene.write_text(SCENE.format(d0=0.01))
     other.write_text('name = "other"\n' + SCENE.format(d0=0.02))
-    assert main(["run", str(scene), "--out", str(out), "--json", "-v"]) == 0
+    assert main(["run", str(scene), "--out", str(out), "--json", "-vv"]) == 0
     captured = capsys.readouterr()
     summary = json.loads(captured.out)
     names = {p.split("/")[-1] for p in summary["written"]}
@@ -167,6 +167,7 @@ def test_cli_run_writes_a_report_and_overwrites_only_the_same_scene(tmp_path, ca
     assert summary["replaced"] is None
     assert "hertzshock: running scene scene into" in captured.err  # -v: INFO messages
     assert re.search(r"^hertzshock: total: \d", captured.err, re.M)
+    assert re.search(r"^hertzshock: characteristics: FieldStats\(", captured.err, re.M)
     before = (out / "scene.toml").read_text()
 
     # another scene: refused before any work, the report untouched
@@ -254,6 +255,11 @@ def test_one_argument_parser_and_no_file_loading_in_tests():
     mains = [p.relative_to(ROOT).as_posix() for p in library
              if p.name == "__main__.py" or "__name__ ==" in p.read_text()]
     assert mains == ["compare/cli.py"]
+    code = [*library, *(ROOT / "benchmarks").glob("*.py")]
+    assert not [p for p in code if re.search(r"ArgumentParser\.\w+\s*=", p.read_text())]
+    printing = [p.relative_to(ROOT).as_posix() for p in library
+                if re.search(r"^\s*print\(", p.read_text(), re.M)]
+    assert printing == ["compare/cli.py"]  # the library logs; only the CLI prints
     loader = "spec_from_" + "file_location"
     assert not [p for p in (ROOT / "tests").rglob("*.py") if loader in p.read_text()]
     assert not [p for pkg in ("lattice", "continuum", "compare")
