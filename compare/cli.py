@@ -165,8 +165,8 @@ def _same_scene(out: Path, scene, force: bool) -> str | None:
     An empty or missing folder takes any scene (None). A folder whose ``scene.toml`` is
     this scene's is overwritten (``"same scene"``). Anything else (another scene's
     report, files of unknown origin) is refused with a ``ValueError`` unless ``force``
-    (then ``"<name> (--force)"``). Entries whose names start with a dot (locks, staging
-    folders) do not count.
+    (then what it holds, followed by ``" (--force)"``). Entries whose names start with a
+    dot (locks, staging folders) do not count.
     """
     from .scene import Scene, SceneError
 
@@ -197,12 +197,12 @@ def _same_scene(out: Path, scene, force: bool) -> str | None:
 
 
 def _add_common(ap: argparse.ArgumentParser, top: bool = False) -> None:
-    """``-v`` / ``-q`` on the top parser and on every subcommand (either place works)."""
-    default = {} if top else {"default": argparse.SUPPRESS}
-    ap.add_argument("-v", "--verbose", action="count", **({"default": 0} if top else default),
+    """``-v`` / ``-q`` on the top parser and on every subcommand (either place works:
+    a subcommand's copy sets them only when given, so it never undoes the top one)."""
+    verbose, quiet = (0, False) if top else (argparse.SUPPRESS, argparse.SUPPRESS)
+    ap.add_argument("-v", "--verbose", action="count", default=verbose,
                     help="log more to stderr: -v what is done, -vv debugging detail")
-    ap.add_argument("-q", "--quiet", action="store_true",
-                    **({"default": False} if top else default),
+    ap.add_argument("-q", "--quiet", action="store_true", default=quiet,
                     help="only errors on stderr: no progress bars, no summary line")
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+import benchmarks
 from compare import cli
 from compare.cli import main
 from compare.scene import Scene, builtin_scenes
@@ -20,7 +21,7 @@ from continuum.solve import SOLVERS
 from lattice import INTEGRATORS
 
 ROOT = Path(__file__).resolve().parents[2]
-TOOLS = sorted(__import__("benchmarks").TOOLS)
+TOOLS = sorted(benchmarks.TOOLS)
 COMMANDS = ["reproduce", "run", "converge", "work-precision", "sweep", "methods",
             "shock-time", "demo", "bench"]
 SCENE = ('[material]\np = 1.5\ndelta0 = {d0}\n[solvers.characteristics]\n'
