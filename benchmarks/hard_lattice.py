@@ -1,6 +1,6 @@
 r"""The lattice hard case p < 1, small d0: why a strain profile stops converging pointwise.
 
-Set-up (issue 8): 1200 beads, fixed ends, the paper's right-moving sech pulse
+Set-up: 1200 beads, fixed ends, the paper's right-moving sech pulse
 ``a = 0.01, b = 0.3`` centred at bead 300, eps = 1, p = 0.5; the pulse does not reach a
 wall by t = 100.  Contacts open (``d0 + y < 0``) and close again behind the pulse, and
 each re-closure is an impact with unbounded stiffness (:math:`F' = p x^{p-1}`).
@@ -53,7 +53,7 @@ FRONT_LEVEL = 0.1
 
 
 def chain_and_state(p: float = P, d0: float = 0.001, sites: int = SITES):
-    """The chain and the paper's right-moving pulse (SCIENCE.md section 2, eps = 1)."""
+    """The chain and the paper's right-moving pulse (docs/science.md, section 2; eps = 1)."""
     chain = Chain(law=Hertz(p=p, delta0=d0), sites=sites)
     n = chain.contacts.astype(float)
     z = B * (n - CENTER)

@@ -1,4 +1,4 @@
-r"""The lattice hard-case matrix (issue 8): every integrator on p x d0 x amplitude.
+r"""The lattice hard-case matrix: every integrator on p x d0 x amplitude.
 
 Each case is a fixed chain of ``SITES`` beads with the paper's right-moving sech pulse
 ``a sech(b (n - CENTER))``, ``b = 0.3``, eps = 1, run with the integrator's default

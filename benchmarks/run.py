@@ -113,11 +113,11 @@ class Ratio:
             raise ValueError(f"`tolerance` = {self.tolerance}; must be > 0")
 
 
-# Targets the bench records do not carry themselves (the issues name them).
-#: the issue names p = 2.3 (general p) at N = 4096; the bar applies to every p at that size
+# Targets the bench records do not carry themselves.
+#: the target is stated for p = 2.3 (general p) at N = 4096; the bar applies to every p there
 VERLET_VS_NP_POWER = Target(low=0.6)
 VERLET_TARGET_SIZE = 4096
-SPEEDUP_VS_DOP853 = {(0.5, 0.001): Target(low=100.0)}  # lattice issue: non-smooth case
+SPEEDUP_VS_DOP853 = {(0.5, 0.001): Target(low=100.0)}  # the non-smooth case
 # Tolerances by family, from three full runs of the same code on this shared 2-core
 # machine within 20 minutes (max / min - 1 of each ratio, see benchmarks/README.md).
 #: Verlet / np.power up to N = 1e5: spread up to 30 %
@@ -238,7 +238,7 @@ def _fv_ratios(records: Iterable[dict]) -> list[Ratio]:
     return out
 
 
-#: the sweep executors (issue 7): medians of whole sweeps, each from an empty folder;
+#: the sweep executors: medians of whole sweeps, each from an empty folder;
 #: both ratios divide two sweeps run back to back, so load drift between them shows up
 SWEEP_TOLERANCE = 0.25
 #: pool2_vs_pool1_over_capacity reads the 1.7x target against what two processes can get

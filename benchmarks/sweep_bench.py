@@ -3,7 +3,7 @@ LocalCluster of two workers, side by side in one run.
 
 ``hertzshock bench sweep [--repeats R] [--quick]`` prints JSON lines: one per
 timed run (``sweep.run``) and one summary (``sweep.executors``) with the medians and the
-two ratios the issue sets targets for: ``pool2_vs_pool1`` (>= 1.7) and ``dask_over_pool``
+two ratios with targets: ``pool2_vs_pool1`` (>= 1.7) and ``dask_over_pool``
 (<= 1.15).  It also measures the machine's ``capacity``: how many processes' worth of
 CPU work two processes get done together (2 on two free cores), so that the speed-up can
 be read against what the machine can give (``pool2_vs_pool1_over_capacity``, the parallel

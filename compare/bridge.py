@@ -9,7 +9,7 @@ direction:
     \dot y_n(0) = -d\,\varepsilon\,\phi(Y_0)\,Y_0'(\varepsilon n),
     \qquad \phi(Y) = \sqrt{p}\,(\delta_0 + Y)^{(p-1)/2},\ d = \pm 1 .
 
-Only plain numbers cross between the packages (DESIGN.md's dependency rule).
+Only plain numbers cross between the packages (the dependency rule of docs/design.md).
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ transonic rarefactions need no entropy fix).  For ``p = 3`` the problem maps exa
 Burgers, :math:`u = 2\alpha(\delta_0 + Y)`, and PyClaw's own Fortran ``burgers_1D``
 serves as an independent reference (:func:`run_pyclaw` with ``riemann="burgers"``).
 
-Guard rails around PyClaw's traps (SCIENCE.md section 5):
+Guard rails around PyClaw's traps (docs/science.md, section 5):
 
 * ``import clawpack.pyclaw`` writes ``pyclaw.log`` into the working directory: the
   import skips PyClaw's logging configuration;

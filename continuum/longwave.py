@@ -49,7 +49,7 @@ py-pde's fixed-step Runge-Kutta (RK4) or Euler; the step is
 above its minimum (dispersive waves overshoot; the semi-discrete frequencies are
 bounded by ``2 c / dx``, RK4 is stable to ``|omega dt| <= 2.8``).
 
-Traps handled as in :mod:`continuum.mol` (SCIENCE.md section 5): ``dt = T / n`` per
+Traps handled as in :mod:`continuum.mol` (docs/science.md, section 5): ``dt = T / n`` per
 interval, steppers cached and compiled off the clock.
 """
 

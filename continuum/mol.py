@@ -13,7 +13,7 @@ flux values, compiled by numba through ``make_evolution_rate`` (the old
 solvers.  With the forward Euler scheme it is exactly the first-order Godunov scheme
 (the flux is monotone); its observed order is 1 (tests/continuum/test_mol.py).
 
-Traps handled (SCIENCE.md section 5): a fixed-step py-pde run ends at
+Traps handled (docs/science.md, section 5): a fixed-step py-pde run ends at
 ``round(T/dt) dt``, so each interval is split into an integer number of equal steps;
 py-pde compiles on every new stepper, so steppers are cached per step size and the
 compilation is kept off the recorded wall time (warm-up call).

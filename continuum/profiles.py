@@ -274,7 +274,7 @@ class Front(_Scaled):
         Y_0(X) = \\frac{a}{2}\\big(1 - \\tanh u\\big), \\quad u = b (X - X_c), \\qquad
         U_0(X) = \\frac{a}{2}\\Big(X - X_c - \\frac{\\log\\cosh u}{b}\\Big),
 
-    the initial data of a dispersive shock (a piston's wave, issue 9): a right-moving
+    the initial data of a dispersive shock (a piston's wave, the ``dsw`` scene): a right-moving
     front steepens into a shock for p > 1 (a dispersive shock on the lattice). ``log
     cosh`` is evaluated as ``|u| + log1p(exp(-2|u|)) - log 2`` (no overflow).
 

@@ -458,7 +458,7 @@ class PSystemClawpack(_PSystem):
     """The p-system by PyClaw's classic solver with our Python f-wave Riemann solver.
 
     ``ClawSolver1D`` with ``kernel_language = "Python"``, ``num_eqn = num_waves = 2``,
-    ``fwave = True`` set by hand (SCIENCE.md section 5), the step budget set and every
+    ``fwave = True`` set by hand (docs/science.md, section 5), the step budget set and every
     frame's time and finiteness checked. Lax-Wendroff-LeVeque with wave limiters:
     second order on smooth data.
 

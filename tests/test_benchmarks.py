@@ -69,7 +69,7 @@ def by_name(ratios):
     return {r.name: r for r in ratios}
 
 
-def test_reduce_names_the_issues_ratios():
+def test_reduce_names_the_target_ratios():
     ratios = by_name(run.reduce_records(synthetic_records()))
     for name in ["lattice.verlet_vs_np_power.p2.3.N4096",
                  "lattice.scaling_exponent.verlet.p1.5",

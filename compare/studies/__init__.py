@@ -1,4 +1,4 @@
-"""Convergence studies and work-precision diagrams across every solver (issue 6).
+"""Convergence studies and work-precision diagrams across every solver (docs/studies.md).
 
 :func:`converge` and :func:`work_precision` run refinement series (ratio 2) of every
 continuum method over cells and every lattice integrator over ``dt`` against exact

@@ -2,7 +2,7 @@
 
 A piston at speed V = int_0^D phi into a chain precompressed by d0 = 0.01 with
 D / d0 = 0.1: the chain forms a dispersive shock whose leading soliton must move at the
-KdV leading-edge speed c0 [1 + (p - 1) D / (3 d0)] within 1 % (the issue's bound; the
+KdV leading-edge speed c0 [1 + (p - 1) D / (3 d0)] within 1 % (the stated bound; the
 expansion's own error is O((D/d0)^2) = 1 % of the correction), and whose amplitude grows
 towards 2 D.  The strain left behind is the Riemann invariant's D.
 """

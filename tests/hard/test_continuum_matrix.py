@@ -1,4 +1,4 @@
-"""Hard cases of every continuum method stay numerically stable (issue 8, continuum half).
+"""Hard cases of every continuum method stay numerically stable (docs/hard-continuum.md).
 
 The matrix of :mod:`benchmarks.hard_continuum_matrix`: p in {0.2 .. 5}, delta0 in {0 ..
 1}, amplitudes 1e-8 .. 1, sech pulses up to 10 T_s and Riemann steps, for every method

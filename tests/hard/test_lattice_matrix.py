@@ -1,4 +1,4 @@
-"""Hard lattice cases stay numerically stable (issue 8): the p x d0 x amplitude matrix for
+"""Hard lattice cases stay numerically stable: the p x d0 x amplitude matrix for
 every integrator, run by ``benchmarks/hard_lattice_matrix.py`` (which also writes the
 table of ``docs/hard-lattice.md``).
 

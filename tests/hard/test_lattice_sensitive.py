@@ -1,4 +1,4 @@
-"""The sensitive lattice regime (issue 8): p < 1 with contacts that open and re-close.
+"""The sensitive lattice regime (docs/hard-lattice.md): p < 1 with contacts that open and re-close.
 
 At p = 0.5, d0 = 0.001 (the paper's Fig. 2(b) pulse) the strain profile stops converging
 pointwise under dt refinement by t = 100, while summary quantities still converge

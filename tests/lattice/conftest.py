@@ -22,7 +22,7 @@ def _exponent(law) -> tuple[float, float]:
 
 
 def _sech_pulse(chain: Chain, a: float = 0.2, b: float = 0.3, center: float | None = None):
-    r"""The paper's right-moving pulse, eps = 1 (SCIENCE.md section 2):
+    r"""The paper's right-moving pulse, eps = 1 (docs/science.md, section 2):
     :math:`Y_0 = a\,\mathrm{sech}(b(n - c))`, :math:`\dot y = -\phi(Y_0) Y_0'`,
     :math:`\phi = \sqrt p\,(d_0 + Y_0)^{(p-1)/2}`."""
     p, d0 = _exponent(chain.law)

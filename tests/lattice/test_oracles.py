@@ -1,4 +1,4 @@
-"""The chain against exact solutions (SCIENCE.md section 4): the linear chain's Bessel
+"""The chain against exact solutions (docs/science.md, section 4): the linear chain's Bessel
 solution, the Toda soliton, the d0 = 0 scaling law and solitary-wave speeds, and the
 fixed-step methods against the adaptive reference, with and without contact loss."""
 
