@@ -26,7 +26,6 @@ Run from the repository root (prints a markdown table and the summary)::
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -34,13 +33,11 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-import hard_lattice_matrix as H  # noqa: E402
-
-from lattice import INTEGRATORS, simulate  # noqa: E402
-from lattice.integrators import Auto, Composition, stays_smooth  # noqa: E402
-from lattice.simulate import omega_max  # noqa: E402
+from benchmarks import hard_lattice_matrix as H
+from benchmarks import parser
+from lattice import INTEGRATORS, simulate
+from lattice.integrators import Auto, Composition, stays_smooth
+from lattice.simulate import omega_max
 
 FIXED = [n for n, cls in INTEGRATORS.items() if issubclass(cls, Composition)]
 #: Auto's time over the fastest integrator's at the same error: the target.
@@ -109,12 +106,12 @@ def table(rows: list[dict]) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="a 3 x 3 x 2 subset")
-    parser.add_argument("--json", type=Path, help="write the rows as JSON lines")
-    parser.add_argument("--d0", type=float, nargs="+", help="only these precompressions")
-    parser.add_argument("--p", type=float, nargs="+", help="only these exponents")
-    args = parser.parse_args(argv)
+    ap = parser("auto-rule", __doc__)
+    ap.add_argument("--quick", action="store_true", help="a 3 x 3 x 2 subset")
+    ap.add_argument("--json", type=Path, help="write the rows as JSON lines")
+    ap.add_argument("--d0", type=float, nargs="+", help="only these precompressions")
+    ap.add_argument("--p", type=float, nargs="+", help="only these exponents")
+    args = ap.parse_args(argv)
     ps = (0.5, 1.5, 3.0) if args.quick else H.P_VALUES
     d0s = (1e-3, 1e-2, 1.0) if args.quick else H.D0_VALUES
     d0s = tuple(args.d0) if args.d0 else d0s
@@ -141,6 +138,3 @@ def main(argv=None) -> int:
         tmp.replace(args.json)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -23,13 +23,13 @@ vectorized routine, without it a scalar libm call per element): the record carri
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from benchmarks import parser
 from continuum import Flux, Sech, solve
 from continuum.fv.grid import Grid
 from lattice import Chain, Hertz, State
@@ -162,13 +162,10 @@ def run(quick: bool = False) -> list[dict]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the records as JSON lines; returns 0."""
-    ap = argparse.ArgumentParser(prog="python benchmarks/power.py", description=__doc__)
+    ap = parser("power", __doc__)
     ap.add_argument("--quick", action="store_true", help="fewer rounds and sizes")
     args = ap.parse_args(argv)
     for record in run(quick=args.quick):
         print(json.dumps(record), flush=True)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

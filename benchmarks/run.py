@@ -1,9 +1,9 @@
 #!/usr/bin/env python
 """All of hertzshock's performance targets in one run, compared with a committed baseline.
 
-``python benchmarks/run.py [--quick] [--update-baseline] [--out FILE]`` runs the four
-bench modules (``lattice.bench``, ``continuum.bench``, ``continuum.fv.bench``,
-``compare.sweeps.bench``) in this one process, reduces their JSON records to named
+``hertzshock bench all [--quick] [--update-baseline] [--out FILE]`` (``make bench``) runs
+the four bench modules (``benchmarks.lattice_bench``, ``continuum_bench``, ``fv_bench``,
+``sweep_bench``) in this one process, reduces their JSON records to named
 *ratios* (dimensionless numbers measured side by side in this run, never a lone absolute
 time; the continuum kernels' times appear only divided by their fixed targets), checks
 each against its target and against ``benchmarks/baseline.json``, prints a table and
@@ -39,10 +39,10 @@ BASELINE = ROOT / "benchmarks" / "baseline.json"
 TOLERANCE = 0.25
 #: the modules run, in order: (key, module whose ``main(argv)`` prints JSON lines, argv)
 MODULES = (
-    ("lattice", "lattice.bench", ["--json"]),
-    ("continuum", "continuum.bench", []),
-    ("fv", "continuum.fv.bench", []),
-    ("sweep", "compare.sweeps.bench", []),
+    ("lattice", "benchmarks.lattice_bench", ["--json"]),
+    ("continuum", "benchmarks.continuum_bench", []),
+    ("fv", "benchmarks.fv_bench", []),
+    ("sweep", "benchmarks.sweep_bench", []),
     ("power", "benchmarks.power", []),
 )
 
@@ -114,11 +114,11 @@ class Ratio:
             raise ValueError(f"`tolerance` = {self.tolerance}; must be > 0")
 
 
-# Targets the bench records do not carry themselves (the issues name them).
-#: the issue names p = 2.3 (general p) at N = 4096; the bar applies to every p at that size
+# Targets the bench records do not carry themselves.
+#: the target is stated for p = 2.3 (general p) at N = 4096; the bar applies to every p there
 VERLET_VS_NP_POWER = Target(low=0.6)
 VERLET_TARGET_SIZE = 4096
-SPEEDUP_VS_DOP853 = {(0.5, 0.001): Target(low=100.0)}  # lattice issue: non-smooth case
+SPEEDUP_VS_DOP853 = {(0.5, 0.001): Target(low=100.0)}  # the non-smooth case
 # Tolerances by family, from three full runs of the same code on this shared 2-core
 # machine within 20 minutes (max / min - 1 of each ratio, see benchmarks/README.md).
 #: Verlet / np.power up to N = 1e5: spread up to 30 %
@@ -279,7 +279,7 @@ def _power_ratios(records: Iterable[dict]) -> list[Ratio]:
     return out
 
 
-#: the sweep executors (issue 7): medians of whole sweeps, each from an empty folder;
+#: the sweep executors: medians of whole sweeps, each from an empty folder;
 #: both ratios divide two sweeps run back to back, so load drift between them shows up
 SWEEP_TOLERANCE = 0.25
 #: pool2_vs_pool1_over_capacity reads the 1.7x target against what two processes can get
@@ -480,15 +480,16 @@ def update_baseline(path: Path, mode: str, entry: dict) -> None:
     """Replace ``mode``'s entry in the baseline file, keeping the other mode's."""
     data = json.loads(path.read_text()) if path.exists() else {}
     data["about"] = ("Ratios of a real run of benchmarks/run.py on the machine below; "
-                     "rewrite with `python benchmarks/run.py --update-baseline [--quick]`.")
+                     "rewrite with `hertzshock bench all --update-baseline [--quick]`.")
     data.setdefault("modes", {})[mode] = entry
     write_atomic(path, json.dumps(data, indent=1, sort_keys=False) + "\n")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run, reduce, compare, print, write; returns 0 (benchmarks inform, they do not gate)."""
-    ap = argparse.ArgumentParser(prog="python benchmarks/run.py",
-                                 description=__doc__.split("\n\n")[0])
+    from benchmarks import parser
+
+    ap = parser("all", __doc__)
     ap.add_argument("--quick", action="store_true", help="each module's --quick (~2 min)")
     ap.add_argument("--update-baseline", action="store_true",
                     help=f"write this run's ratios as the baseline of its mode ({BASELINE})")
@@ -545,7 +546,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(summary(rows))
     return 0
 
-
-if __name__ == "__main__":
-    sys.path.insert(0, str(ROOT))
-    raise SystemExit(main())

@@ -1,9 +1,9 @@
 """Benchmark: one 20-point sweep on one pool worker, two pool workers and a Dask
 LocalCluster of two workers, side by side in one run.
 
-``python -m compare.sweeps.bench [--repeats R] [--quick]`` prints JSON lines: one per
+``hertzshock bench sweep [--repeats R] [--quick]`` prints JSON lines: one per
 timed run (``sweep.run``) and one summary (``sweep.executors``) with the medians and the
-two ratios the issue sets targets for: ``pool2_vs_pool1`` (>= 1.7) and ``dask_over_pool``
+two ratios with targets: ``pool2_vs_pool1`` (>= 1.7) and ``dask_over_pool``
 (<= 1.15).  It also measures the machine's ``capacity``: how many processes' worth of
 CPU work two processes get done together (2 on two free cores), so that the speed-up can
 be read against what the machine can give (``pool2_vs_pool1_over_capacity``, the parallel
@@ -24,9 +24,10 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from .engine import run_sweep
-from .executors import Dask, Pool
-from .spec import Sweep
+from benchmarks import parser
+from compare.sweeps.engine import run_sweep
+from compare.sweeps.executors import Dask, Pool
+from compare.sweeps.spec import Sweep
 
 BENCH_SWEEP = """
 name = "bench20"
@@ -79,20 +80,23 @@ def _time_here(text: str, name: str) -> float:
 def _time(quick: bool, name: str) -> float:
     """One sweep on executor ``name`` in a fresh process: every executor starts cold
     (the pool its fork server, Dask its cluster), as ``hertzshock sweep`` does."""
+    import os
     import subprocess
     import sys
 
-    argv = [sys.executable, "-m", "compare.sweeps.bench", "--one", name,
+    root = str(Path(__file__).resolve().parents[1])
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        filter(None, [root, os.environ.get("PYTHONPATH")]))}
+    argv = [sys.executable, "-m", "compare.cli", "bench", "sweep", "--one", name,
             *(["--quick"] if quick else [])]
-    done = subprocess.run(argv, capture_output=True, text=True, check=False)
+    done = subprocess.run(argv, capture_output=True, text=True, check=False, env=env)
     if done.returncode != 0:
         raise RuntimeError(f"bench sweep on {name} failed: {done.stderr.strip()[-500:]}")
     return float(done.stdout.strip().splitlines()[-1])
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m compare.sweeps.bench",
-                                 description=__doc__.splitlines()[0])
+    ap = parser("sweep", __doc__)
     ap.add_argument("--repeats", type=int, default=2, help="runs of each executor")
     ap.add_argument("--quick", action="store_true", help="8 points, one repeat")
     ap.add_argument("--one", choices=list(EXECUTORS), help=argparse.SUPPRESS)
@@ -126,6 +130,3 @@ def main(argv: Sequence[str] | None = None) -> int:
           flush=True)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())
