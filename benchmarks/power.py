@@ -1,5 +1,5 @@
 """Benchmarks of the power kernel's targets, as JSON lines (``benchmarks/run.py`` reduces
-them to ratios; ``python benchmarks/power.py [--quick]`` prints them).
+them to ratios; ``hertzshock bench power [--quick]`` prints them).
 
 Every ratio divides two throughputs measured side by side in this process, in
 interleaved rounds (each round times every configuration once; the medians over the

@@ -19,15 +19,17 @@ import contextlib
 import ctypes
 import errno
 import fcntl
+import logging
 import os
 import shutil
-import sys
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 __all__ = ["FolderLocked", "atomic_path", "clean_staging", "lock_folder", "lock_path",
            "pid_alive", "plain", "versions", "write_folder"]
+
+log = logging.getLogger(__name__)
 
 #: ``renameat2`` flag: exchange the two names atomically (Linux >= 3.15).
 _RENAME_EXCHANGE = 2
@@ -263,8 +265,7 @@ def lock_folder(out: str | os.PathLike, wait: bool = False):
                     f"{str(path)!r}); allowed: one writer per folder: wait for it, pass "
                     "--wait, or choose another --out") from None
             if not told:
-                print(f"hertzshock: waiting for process {holder}, which writes "
-                      f"{str(out)!r}", file=sys.stderr, flush=True)
+                log.warning("waiting for process %s, which writes %r", holder, str(out))
                 told = True
             fcntl.flock(fd, fcntl.LOCK_EX)
         try:  # the file may have been removed by the previous holder meanwhile: retry
