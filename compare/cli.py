@@ -122,11 +122,16 @@ def _study(args) -> int:
         paths = study_report.write_convergence(result, out,
                                                meta={"scene": args.scene})
     else:
-        from .studies import shock_time_costs
+        from .studies import shock_time_costs, split_methods
 
         result = work_precision(args.scene, methods=args.methods, levels=args.levels,
                                 repeats=args.repeats)
-        shock = None if args.no_shock_time else shock_time_costs(args.scene)
+        shock = None
+        if not args.no_shock_time:  # the methods asked for, and only those
+            cont, latt = split_methods(args.methods) if args.methods else (None, None)
+            kw = {} if args.methods is None else {
+                "methods": cont, "integrators": latt, "lattice": bool(latt)}
+            shock = shock_time_costs(args.scene, **kw)
         paths = study_report.write_work_precision(result, out, shock=shock,
                                                   meta={"scene": args.scene})
     print(json.dumps([str(p) for p in paths]) if args.json else

@@ -38,39 +38,28 @@ def _scene(d0: float, sites: int):
 
 
 def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import xarray as xr
     from tqdm.auto import tqdm
 
-    fig, axes = plt.subplots(1, len(PRECOMPRESSIONS), figsize=(12, 4), sharey=True,
-                             constrained_layout=True)
-    datasets = {}
-    for ax, d0 in zip(axes, tqdm(PRECOMPRESSIONS, desc="demo runs"), strict=True):
+    from .figures import save_png, spacetime_panels
+
+    panels, datasets = [], {}
+    for d0 in tqdm(PRECOMPRESSIONS, desc="demo runs"):
         pl = plan(_scene(d0, sites))
         chain, state = lattice_setup(pl.scene, pl)
         result = simulate(chain, state, [t_end], record=record)
         ts = pl.t_s
-        mesh = ax.pcolormesh(result.n, result.record_t, result.record_strain, shading="auto",
-                             cmap="viridis")
-        if ts is not None:
-            ax.axhline(ts / EPS, color="0.6", lw=1.5, label=f"predicted $t_s$ = {ts / EPS:.1f}")
-            ax.legend(loc="upper left", fontsize=8)
         front = result.n[np.argmax(result.record_strain[-1])]
-        ax.set(title=f"p = {P}, $\\delta_0$ = {d0:g}", xlabel="contact n",
-               xlim=(sites / 5 - 40, front + 40))
-        fig.colorbar(mesh, ax=ax, label="strain $y_n$")
+        panels.append({"title": f"p = {P}, $\\delta_0$ = {d0:g}", "n": result.n,
+                       "t": result.record_t, "strain": result.record_strain,
+                       "t_s": None if ts is None else ts / EPS,
+                       "xlim": (sites / 5 - 40, front + 40)})
         ds = result.to_xarray()
         ds.attrs["predicted_shock_time"] = np.nan if ts is None else ts
         datasets[f"d0={d0:g}"] = ds
-    axes[0].set_ylabel("t")
     out.mkdir(parents=True, exist_ok=True)
     png, nc = out / "spacetime_p1.5.png", out / "spacetime_p1.5.nc"
-    with atomic_path(png) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
+    save_png(spacetime_panels(panels), png, dpi=120)
     merged = xr.concat(
         [ds.drop_attrs().expand_dims(delta0=[float(k[3:])]) for k, ds in datasets.items()],
         dim="delta0",

@@ -16,7 +16,6 @@ one does not write are left in place.
 
 from __future__ import annotations
 
-import io
 import json
 import math
 import re
@@ -168,10 +167,7 @@ def _dict_table(title: str, d: dict, header: tuple) -> list:
     return [Heading(title), Table(header, tuple((k, _fmt(v)) for k, v in d.items()))]
 
 
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    return buf.getvalue()
+_png = figures.png_bytes
 
 
 # --- staging: all files complete before any is moved into place --------------------------

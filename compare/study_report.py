@@ -1,6 +1,6 @@
 """Files of a study: Markdown tables, a CSV of the records and log-log figures.
 
-Figures are built without ``pyplot`` (no global state); every file is written
+The charts are :mod:`compare.figures.study`'s (re-exported here); every file is written
 atomically (:func:`compare._io.atomic_path`), and a whole study folder all or nothing
 (:func:`compare._io.write_folder`). Failed runs are NaN in the records and
 gaps in the curves. :func:`write_convergence` and :func:`write_work_precision` write a
@@ -15,11 +15,9 @@ import math
 from collections.abc import Sequence
 from pathlib import Path
 
-import numpy as np
-from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter
-
 from ._io import atomic_path, versions, write_folder
+from .figures import convergence_figure, save_png, shock_time_figure, work_precision_figure
+from .figures.study import METRIC_LABEL, _cases, _methods, _num
 from .studies.series import TARGETS, StudyResult, cost_of_accuracy
 
 __all__ = ["convergence_figure", "convergence_markdown", "cost_markdown", "read_csv",
@@ -28,23 +26,6 @@ __all__ = ["convergence_figure", "convergence_markdown", "cost_markdown", "read_
 
 FIELDS = ("case", "family", "method", "resolution_kind", "resolution", "h", "time",
           "reference", "declared_order", "l1", "l2", "linf", "seconds", "steps", "status")
-METRIC_LABEL = {"l1": "relative L1 error", "l2": "relative L2 error",
-                "linf": "relative max error"}
-H_LABEL = {"cells": "dx (continuum units)", "dt": "dt (lattice units)", "rtol": "rtol"}
-
-
-def _num(x, fmt=".3g") -> str:
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "—"
-    return format(x, fmt)
-
-
-def _cases(result: StudyResult) -> list[str]:
-    return list(dict.fromkeys(r["case"] for r in result.records))
-
-
-def _methods(result: StudyResult, case: str) -> list[str]:
-    return list(dict.fromkeys(r["method"] for r in result.records if r["case"] == case))
 
 
 def records_csv(result: StudyResult, path) -> Path:
@@ -84,7 +65,8 @@ def shock_csv(records: Sequence[dict], path) -> Path:
 
 def convergence_markdown(result: StudyResult) -> str:
     """One table per case: errors per resolution, pairwise and fitted orders."""
-    lines = [f"# {result.kind.replace('_', '-')} study", "",
+    lines = [f"# {result.kind.replace('_', '-')} study"
+             + (f": {result.label}" if result.label else ""), "",
              f"Error: {METRIC_LABEL[result.metric]}; orders are slopes of log(error) against "
              f"log(h); time: solver only, minimum of {result.repeats} run(s), warm-up "
              "excluded. `—`: the run failed (reason in the CSV's `status`).", ""]
@@ -113,106 +95,31 @@ def cost_markdown(rows: Sequence[dict], targets: Sequence[float] = TARGETS) -> s
     """The cost-of-accuracy table: seconds to reach each error target."""
     head = "| case | method | " + " | ".join(f"error {t:g}" for t in targets) + " |"
     out = ["## Cost of accuracy (seconds to reach the error)", "",
-           "Interpolated log-log along each series; `not reached` within its levels; "
-           "`<=`: met at the coarsest level.", "", head,
+           "Interpolated log-log along each series; `<=`: met at the coarsest level. A "
+           "target beyond the finest level is *extrapolated* from the series' fitted "
+           "order and cost exponent (marked `extrapolated`, with the resolution it "
+           "would take); `not reached` only where no fit can place it.", "", head,
            "| --- | --- |" + " --- |" * len(targets)]
     for r in rows:
         cells = []
         for t in targets:
             s = r["seconds"].get(t)
             met_first = f"{t:g} met at the coarsest" in r["note"]
-            cells.append("not reached" if s is None else
-                         ("<= " if met_first else "") + f"{s:.2g}")
+            x = r.get("extrapolated", {}).get(t)
+            if s is not None:
+                cells.append(("<= " if met_first else "") + f"{s:.2g}")
+            elif x is not None:
+                res = (f"{x['resolution']} cells" if x["resolution_kind"] == "cells"
+                       else f"{x['resolution_kind']} {x['resolution']:.2g}")
+                cells.append(f"~{x['seconds']:.2g} (extrapolated: {res}, order "
+                             f"{x['order']:.2f})")
+            else:
+                cells.append("not reached")
         out.append(f"| {r['case']} | `{r['method']}` | " + " | ".join(cells) + " |")
     return "\n".join(out) + "\n"
 
 
-def _slopes(ax, h, e, orders):
-    """Dotted reference slopes through the geometric middle of the data."""
-    h, e = np.asarray(h, float), np.asarray(e, float)
-    ok = np.isfinite(e) & (e > 0)
-    if not ok.any():
-        return
-    hm = math.exp(np.mean(np.log(h[ok])))
-    em = math.exp(np.mean(np.log(e[ok])))
-    hh = np.array([h[ok].min(), h[ok].max()])
-    for q in orders:
-        ax.loglog(hh, em * (hh / hm) ** q, ":", color="0.5", lw=1)
-        ax.annotate(f"slope {q:g}", (hh[-1], em * (hh[-1] / hm) ** q), fontsize=7,
-                    color="0.4")
-
-
-def convergence_figure(result: StudyResult, cases: Sequence[str] | None = None) -> Figure:
-    """Log-log error against resolution, one panel per case, reference slopes dotted.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    cases = list(cases or _cases(result))
-    fig = Figure(figsize=(4.3 * len(cases), 3.8), layout="constrained")
-    axes = fig.subplots(1, len(cases), squeeze=False)[0]
-    for ax, case in zip(axes, cases, strict=True):
-        all_h, all_e, kinds = [], [], set()
-        for m in _methods(result, case):
-            s = result.series(case, m)
-            if s[0]["resolution_kind"] == "rtol":
-                continue  # a tolerance is not a step: on the work-precision chart only
-            h = [r["h"] for r in s]
-            e = [r[result.metric] for r in s]
-            kinds.add(s[0]["resolution_kind"])
-            fitted = _num(result.orders[case][m].fitted, ".2f")
-            ax.loglog(h, e, "o-", ms=3, label=f"{m} ({fitted})")
-            all_h += h
-            all_e += e
-        if all_h:
-            _slopes(ax, all_h, all_e, (1, 2, 4))
-        ax.xaxis.set_minor_formatter(NullFormatter())
-        ax.set_xlabel(H_LABEL[kinds.pop()] if len(kinds) == 1 else "h")
-        ax.set_ylabel(METRIC_LABEL[result.metric])
-        ref = result.series(case, _methods(result, case)[0])[0]["reference"]
-        ax.set_title(f"{case} (reference: {ref})", fontsize=9)
-        ax.legend(fontsize=7)
-    return fig
-
-
-def work_precision_figure(result: StudyResult, family: str | None = None,
-                          title: str | None = None) -> Figure:
-    """Seconds against error, one curve per (case, method) of ``family``
-    (``"continuum"``, ``"lattice"`` or both); failed runs are gaps.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    fig = Figure(figsize=(6.0, 4.4), layout="constrained")
-    ax = fig.subplots()
-    recs = [r for r in result.records if family is None or r["family"] == family]
-    groups: dict = {}
-    for r in recs:
-        groups.setdefault((r["case"], r["method"]), []).append(r)
-    cases = list(dict.fromkeys(c for c, _ in groups))
-    methods = list(dict.fromkeys(m for _, m in groups))
-    colors = [f"C{i % 10}" for i in range(len(methods))]
-    styles = ["-", "--", ":", "-."]
-    for (case, m), s in groups.items():  # colour: the method; line style: the case
-        e = [r[result.metric] for r in s]
-        t = [r["seconds"] for r in s]
-        ax.loglog(e, t, "o", ls=styles[cases.index(case) % 4], ms=3,
-                  color=colors[methods.index(m)],
-                  label=f"{case}: {m}" if len(cases) > 1 else m)
-    ax.set_xlabel(METRIC_LABEL[result.metric])
-    ax.set_ylabel(f"seconds (solver only, min of {result.repeats})")
-    ax.invert_xaxis()
-    ax.set_title(title or f"work-precision: {family or 'all methods'}", fontsize=9)
-    ax.legend(fontsize=7, ncol=2 if len(groups) > 8 else 1)
-    return fig
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    return path
+_save = save_png
 
 
 def _meta(result: StudyResult, extra: dict | None = None) -> str:
@@ -225,7 +132,7 @@ def write_convergence(result: StudyResult, out, meta: dict | None = None) -> lis
     """``convergence.md``, ``convergence.csv``, ``convergence.png``, ``study.json`` in
     ``out``."""
     rows = cost_of_accuracy(result.records, metric=result.metric)
-    fig = convergence_figure(result)
+    fig = convergence_figure(result, costs=rows)
     return write_folder(out, {
         "convergence.md": convergence_markdown(result) + "\n" + cost_markdown(rows),
         "convergence.csv": lambda path: records_csv(result, path),
@@ -244,13 +151,13 @@ def write_work_precision(result: StudyResult, out, shock=None,
     files = {"work_precision.csv": lambda path: records_csv(result, path)}
     for family in ("lattice", "continuum"):
         if any(r["family"] == family for r in result.records):
-            fig = work_precision_figure(result, family)
+            fig = work_precision_figure(result, family, costs=rows)
             files[f"wp_{family}.png"] = lambda path, fig=fig: _save(fig, path)
     if shock is not None:
-        from .studies.shock import shock_markdown, shock_time_figure
+        from .studies.shock import shock_markdown
 
         text += "\n" + shock_markdown(shock)
-        fig = shock_time_figure(shock)
+        fig = shock_time_figure(shock, label=result.label)
         files["wp_shock_time.png"] = lambda path, fig=fig: _save(fig, path)
         files["shock_time.csv"] = lambda path: shock_csv(shock, path)
     files["work_precision.md"] = text

@@ -29,6 +29,8 @@ from .series import (
     lattice_methods,
     observed_order,
     relative_errors,
+    scene_label,
+    split_methods,
     work_precision,
 )
 from .shock import shock_time_costs
@@ -37,5 +39,6 @@ __all__ = [
     "METRICS", "REFERENCE_FLOOR", "TARGETS", "ContinuumCase", "LatticeCase", "Order",
     "StudyResult", "bessel_case", "continuum_cases", "continuum_methods", "converge",
     "cost_of_accuracy", "lattice_case", "lattice_methods", "observed_order",
-    "relative_errors", "shock_time_costs", "toda_case", "work_precision",
+    "relative_errors", "scene_label", "shock_time_costs", "split_methods", "toda_case",
+    "work_precision",
 ]

@@ -36,7 +36,7 @@ from .cases import EXACT_FLOOR, REFERENCE_FLOOR, ContinuumCase, LatticeCase
 
 __all__ = ["METRICS", "TARGETS", "Order", "StudyResult", "continuum_methods",
            "converge", "cost_of_accuracy", "lattice_methods", "observed_order",
-           "relative_errors", "work_precision"]
+           "relative_errors", "scene_label", "split_methods", "work_precision"]
 
 #: Error metrics of a record, all relative to the reference's norm.
 METRICS = ("l1", "l2", "linf")
@@ -135,6 +135,10 @@ class StudyResult:
     metric : str
         The error metric of the orders (``"l1"`` by default).
     repeats : int
+    label : str
+        What was studied, for charts and tables: the scene and its parameters
+        (``"fig1c: p = 1.5, delta0 = 0.01, a = 0.01, b = 0.3, eps = 1"``) when the study
+        ran on a scene; empty for explicit cases.
     """
 
     kind: str
@@ -142,6 +146,7 @@ class StudyResult:
     orders: dict = field(default_factory=dict)
     metric: str = "l1"
     repeats: int = 1
+    label: str = ""
 
     def series(self, case: str, method: str) -> list[dict]:
         """The records of one series, coarsest first."""
@@ -158,6 +163,21 @@ def _check_int(name, value, lo, hi):
         raise ValueError(f"`{name}` must be an integer with {lo} <= {name} <= {hi}, got "
                          f"{value!r}")
     return int(value)
+
+
+def scene_label(scene) -> str:
+    """``"<name>: p = .., delta0 = .., a = .., b = .., eps = .."``: a study's subject."""
+    ini = scene.initial
+    return (f"{scene.name}: p = {scene.p:g}, delta0 = {scene.delta0:g}, a = {ini['a']:g}, "
+            f"b = {ini['b']:g}, eps = {scene.eps:g}")
+
+
+def _label(target) -> str:
+    from ..scene import Scene
+
+    if isinstance(target, str):
+        target = Scene.load(target)
+    return scene_label(target) if isinstance(target, Scene) else ""
 
 
 def _cases(target) -> list:
@@ -179,7 +199,9 @@ def _cases(target) -> list:
     return cases
 
 
-def _split_methods(methods) -> tuple[tuple, tuple]:
+def split_methods(methods) -> tuple[tuple, tuple]:
+    """``methods`` as ``(continuum solvers, lattice integrators)``, each name checked
+    (``None``: every installed finite-order solver and every integrator but ``auto``)."""
     from continuum.solve import SOLVERS
     from lattice import INTEGRATORS
 
@@ -332,7 +354,7 @@ def _study(kind, cases, *, methods, levels, repeats, warmup, cells, dt, metric, 
     if dt is not None and not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
         raise ValueError(f"`dt` must be a finite number with 0 < dt, got {dt!r}")
     options = _check_options(options)
-    cont, latt = _split_methods(methods)
+    cont, latt = split_methods(methods)
     records, orders = [], {}
     for case in _cases(cases):
         if isinstance(case, ContinuumCase):
@@ -354,7 +376,7 @@ def _study(kind, cases, *, methods, levels, repeats, warmup, cells, dt, metric, 
                 [r["h"] for r in recs], [r[metric] for r in recs],
                 declared=recs[0]["declared_order"], floor=floor)
     return StudyResult(kind=kind, records=records, orders=orders, metric=metric,
-                       repeats=repeats)
+                       repeats=repeats, label=_label(cases))
 
 
 _COMMON = """
@@ -425,8 +447,14 @@ def cost_of_accuracy(records: Sequence[dict], targets: Sequence[float] = TARGETS
 
     Along a series (coarsest first) the first bracket ``e_k > target >= e_{k+1}`` is
     interpolated linearly in ``log e``-``log seconds``; a target met at the coarsest
-    level costs that level's time (``"<="`` in ``note``); never met: ``None``
-    ("not reached").
+    level costs that level's time (``"<="`` in ``note``).  A target the finest level
+    misses is *extrapolated* from the series' fitted order ``q`` (least squares of
+    ``log e`` on ``log h``, the errors above the reference's floor) and its fitted cost
+    exponent ``w`` (``log seconds`` on ``log h``):
+    ``h* = h_f (target / e_f)^(1/q)``, ``seconds* = s_f (h* / h_f)^w`` from the finest
+    measured level ``f`` (for cells: ``cells* = cells_f h_f / h*``); ``seconds`` stays
+    ``None`` and the estimate goes into ``extrapolated``.  No extrapolation without two
+    measured levels, a positive order and a negative cost exponent.
 
     Parameters
     ----------
@@ -440,7 +468,9 @@ def cost_of_accuracy(records: Sequence[dict], targets: Sequence[float] = TARGETS
     -------
     list of dict
         One row per (case, method): ``case``, ``method``, ``metric``, ``seconds``
-        (``{target: float or None}``), ``note``.
+        (``{target: float or None}``), ``note``, ``extrapolated`` (``{target:
+        {"h", "resolution", "resolution_kind", "seconds", "order"}}`` for each target
+        not reached that the fit can place).
     """
     if metric not in METRICS:
         raise ValueError(f"`metric` must be one of {METRICS}, got {metric!r}")
@@ -467,6 +497,36 @@ def cost_of_accuracy(records: Sequence[dict], targets: Sequence[float] = TARGETS
                     w = math.log(t / e0) / math.log(e1 / e0)
                     seconds[t] = math.exp(math.log(s0) + w * math.log(s1 / s0))
                     break
+        missed = [t for t in targets if seconds[t] is None]
+        extra = _extrapolate(recs, metric, missed) if missed else {}
         rows.append({"case": case, "method": method, "metric": metric, "seconds": seconds,
-                     "note": "; ".join(notes)})
+                     "note": "; ".join(notes), "extrapolated": extra})
     return rows
+
+
+def _extrapolate(recs: Sequence[dict], metric: str, targets: Sequence[float]) -> dict:
+    """The resolution and seconds of each missed target from the fitted order and cost
+    exponent of one series (see :func:`cost_of_accuracy`)."""
+    floor = REFERENCE_FLOOR if recs[0].get("reference") == "dop853" else EXACT_FLOOR
+    pts = [(r["h"], r[metric], r["seconds"], r["resolution"]) for r in recs
+           if all(isinstance(r.get(k), int | float) and math.isfinite(r[k]) and r[k] > 0
+                  for k in ("h", metric, "seconds")) and r[metric] > floor]
+    if len(pts) < 2:
+        return {}
+    h, e, sec = (np.log([p[i] for p in pts]) for i in range(3))
+    order = float(np.polyfit(h, e, 1)[0])
+    cost = float(np.polyfit(h, sec, 1)[0])
+    if not (math.isfinite(order) and order > 0 and math.isfinite(cost) and cost < 0):
+        return {}
+    hf, ef, sf, rf = pts[-1]
+    kind = recs[0].get("resolution_kind")
+    out = {}
+    for t in targets:
+        if t >= ef:
+            continue
+        hx = hf * (t / ef) ** (1.0 / order)
+        res = rf * hf / hx if kind == "cells" else hx
+        out[t] = {"h": hx, "resolution": int(math.ceil(res)) if kind == "cells" else res,
+                  "resolution_kind": kind, "seconds": sf * (hx / hf) ** cost,
+                  "order": order}
+    return out

@@ -36,7 +36,7 @@ import time as _time
 
 import numpy as np
 
-__all__ = ["RATIO", "shock_markdown", "shock_time_costs", "shock_time_figure"]
+__all__ = ["RATIO", "shock_markdown", "shock_time_costs"]
 
 #: Ratio of the steepest gradients on grids dx/2 and dx that calls a shock: smooth
 #: (resolved) data give 1, a captured jump 2; the geometric middle is the threshold.
@@ -90,7 +90,7 @@ def _fv_detect(field_t, jumps, level: float) -> float:
 
 def shock_time_costs(scene, *, methods=("godunov", "muscl", "wave_propagation"),
                      levels: int = 5, lattice_levels: int = 4, repeats: int = 2,
-                     lattice: bool = True) -> list[dict]:
+                     lattice: bool = True, integrators=("auto",)) -> list[dict]:
     """Records ``(family, method, resolution, t_s estimate, error, seconds)`` of the
     cost of knowing ``T_s`` (see the module docstring for each definition).
 
@@ -98,13 +98,16 @@ def shock_time_costs(scene, *, methods=("godunov", "muscl", "wave_propagation"),
     ----------
     scene : Scene or str
     methods : sequence of str
-        Finite-volume methods.
+        Finite-volume methods (exactly these: none is added).
     levels, lattice_levels : int
         Resolutions per finite-volume / lattice series.
     repeats : int
         Runs per resolution, minimum time kept (a warm-up run first, untimed).
     lattice : bool
         Include the lattice series.
+    integrators : sequence of str
+        The lattice integrators, one series each (default: ``"auto"``, the chain's
+        own choice, recorded under the integrator it chose).
 
     Returns
     -------
@@ -161,11 +164,12 @@ def shock_time_costs(scene, *, methods=("godunov", "muscl", "wave_propagation"),
                          "error": abs(est - exact) / exact, "seconds": s1 + s2,
                          "status": st1 if st1 != "ok" else st2})
     if lattice:
-        recs += _lattice_series(scene, exact, lattice_levels, repeats)
+        for integrator in integrators:
+            recs += _lattice_series(scene, exact, lattice_levels, repeats, integrator)
     return recs
 
 
-def _lattice_series(scene, exact, levels, repeats) -> list[dict]:
+def _lattice_series(scene, exact, levels, repeats, integrator="auto") -> list[dict]:
     from lattice import simulate
 
     from ..bridge import lattice_setup
@@ -183,7 +187,8 @@ def _lattice_series(scene, exact, levels, repeats) -> list[dict]:
         secs, est = [], math.nan
         for i in range(repeats + (k == 0)):
             t0 = _time.perf_counter()  # the detector's checks are part of the cost
-            run = simulate(chain, state, [3.0 * t_s], record=record, stop=_Stop(det))
+            run = simulate(chain, state, [3.0 * t_s], record=record, stop=_Stop(det),
+                           integrator=integrator)
             if i or k:
                 secs.append(_time.perf_counter() - t0)
             est = run.stats.stop_time if run.stats.stopped_early else math.nan
@@ -225,25 +230,3 @@ def shock_markdown(records) -> str:
         lines.append(f"| {r['family']} | `{r['method']}` | {res} | {r['estimate']:.6g}{gap} "
                      f"| {r['error']:.2e} | {r['seconds']:.2e} |")
     return "\n".join(lines) + "\n"
-
-
-def shock_time_figure(records):
-    """Seconds against the relative error of the breaking time, one curve per method
-    (errors below 1e-16, the prediction's round-off, are drawn at 1e-16)."""
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(6.0, 4.4), layout="constrained")
-    ax = fig.subplots()
-    groups: dict = {}
-    for r in records:
-        groups.setdefault((r["family"], r["method"]), []).append(r)
-    for (family, m), rs in groups.items():
-        e = [max(r["error"], 1e-16) if math.isfinite(r["error"]) else math.nan for r in rs]
-        ax.loglog(e, [r["seconds"] for r in rs], "o-" if len(rs) > 1 else "*", ms=4 if
-                  len(rs) > 1 else 12, label=f"{family}: {m}")
-    ax.set_xlabel("relative error of the breaking time T_s")
-    ax.set_ylabel("seconds (solver only)")
-    ax.invert_xaxis()
-    ax.set_title("cost of knowing T_s to x", fontsize=9)
-    ax.legend(fontsize=7)
-    return fig

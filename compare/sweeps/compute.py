@@ -46,6 +46,26 @@ def summarise(result) -> dict:
                  keep_nonfinite=True)
 
 
+def _prediction(scene) -> dict | None:
+    """A failed point's predicted shock time (microseconds; the characteristics of its
+    initial profile), so that its row still shows ``T_s``; None when even that fails."""
+    if scene is None:
+        return None
+    from continuum import Flux, shock_time
+    from continuum.errors import ContinuumError
+
+    from ..bridge import initial_profile
+
+    try:
+        pred = shock_time(Flux(p=scene.p, delta0=scene.delta0,
+                               direction=scene.initial["direction"]),
+                          initial_profile(scene), theta=scene.outputs["theta"])
+    except (ContinuumError, ValueError, ArithmeticError):
+        return None
+    return plain({"predicted": pred.time / scene.eps, "degenerate": pred.degenerate,
+                  "reason": pred.reason}, keep_nonfinite=True)
+
+
 def compute(scene_toml: str, source: str = "sweep point") -> dict:
     """Run one point: ``{"status", "result", "error", "seconds", "worker", "versions"}``
     (and ``"timings"``, seconds per stage, when it succeeded).
@@ -59,15 +79,17 @@ def compute(scene_toml: str, source: str = "sweep point") -> dict:
 
     start = time.perf_counter()
     out = {"worker": f"{socket.gethostname()}:{os.getpid()}", "versions": _versions()}
+    scene = None
     try:
-        result = run(Scene.from_toml(scene_toml, source=source))
+        scene = Scene.from_toml(scene_toml, source=source)
+        result = run(scene)
         out.update(status="ok", result=summarise(result), error=None,
                    timings=plain(result.timings, keep_nonfinite=True))
     except Exception as exc:  # noqa: BLE001 - recorded, and the sweep goes on
         lines = str(exc).strip().splitlines()
         out.update(status="error", result=None, error={
             "type": type(exc).__name__, "message": lines[0] if lines else repr(exc),
-            "retry": False})
+            "retry": False}, prediction=_prediction(scene))
     out["seconds"] = time.perf_counter() - start
     return out
 

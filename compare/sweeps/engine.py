@@ -107,7 +107,8 @@ class SweepResult:
     def to_xarray(self):
         """The point table as an ``xarray.Dataset`` (what ``summary.nc`` holds)."""
         return to_dataset(self.rows, list(self.sweep.columns.values()),
-                          grid=self.sweep.mode == "grid", attrs=self._attrs())
+                          grid=self.sweep.mode == "grid", attrs=self._attrs(),
+                          scores=self.score_rows)
 
     def manifest(self) -> dict:
         from .._io import versions
@@ -159,8 +160,8 @@ class SweepResult:
                                       "[summary.nc](summary.nc)"
                                       + (", [scores.csv](scores.csv)" if srows else "")
                                       + "; the sweep: [sweep.toml](sweep.toml).")]
-        for name, (fig, caption) in figures(rows, srows, list(self.sweep.columns.values())
-                                            ).items():
+        for name, (fig, caption) in figures(rows, srows, list(self.sweep.columns.values()),
+                                            title=f"sweep {self.sweep.name}").items():
             images[name] = _png(fig)
             blocks.append(Image(name, caption))
         errors = [f"point {r['point']}: {r['error']}" for r in rows if r["error"]]

@@ -1,11 +1,14 @@
 """A sweep's summaries: the tidy tables, the NetCDF dataset, the figures and the report.
 
 ``summary.csv`` and ``summary.nc`` hold one row per point (its axis values, the scene's
-p, delta0, eps, a, b, status, error, predicted and numerical shock times, seconds);
-``scores.csv`` one row per score record (point, method, score, t, value, ...) when the
-scene asks for scores.  Figures: ``shock_time_vs_<axis>.png`` (predicted and numerical
-``t_s`` against each axis, one line per value of the other axes) and
-``scores_vs_<axis>.png``.  All numbers are lattice times, as in the scene reports.
+p, delta0, eps, a, b, status, error, predicted and numerical shock times, seconds; a
+failed point keeps its predicted time); ``scores.csv`` one row per score record (point,
+method, score, t, value, ..., and for the per-time scores ``time_index``, the position
+of ``t`` among the point's profile times, and ``t_over_ts``) when the scene asks for
+scores.  ``summary.nc`` carries every score too, as variables over the axes
+(:func:`score_variables`).  Figures (:func:`compare.figures.summary_figures`):
+``shock_time_vs_<axis>.png`` and ``scores_vs_<axis>.png`` (by profile-time index).  All
+numbers are lattice times, as in the scene reports.
 """
 
 from __future__ import annotations
@@ -16,14 +19,16 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from matplotlib.figure import Figure
 
-__all__ = ["point_rows", "score_rows", "to_csv", "to_dataset", "figures"]
+__all__ = ["figures", "point_rows", "score_rows", "score_variables", "to_csv", "to_dataset"]
 
 #: The scene values every summary row carries, whatever the axes.
 SCENE_COLUMNS = {"p": "material.p", "delta0": "material.delta0", "eps": "initial.eps",
                  "a": "initial.a", "b": "initial.b"}
-_MAX_LINES = 12
+#: Keys of a score row that are not a statistic of the score (the rest of its numeric
+#: keys, ``value`` and any spread or side result, become variables of ``summary.nc``).
+_NOT_VARIABLES = {"point", "score", "method", "t", "T", "time_index", "t_over_ts",
+                  "predicted"}
 
 
 def _scene_value(scene, dotted):
@@ -43,6 +48,7 @@ def point_rows(points, records: dict, columns: dict) -> list[dict]:
         err = rec.get("error") if rec else None
         row["error"] = f"{err['type']}: {err['message']}" if err else ""
         shock = (rec.get("result") or {}).get("shock") if rec else None
+        shock = shock or (rec.get("prediction") if rec else None)  # a failed point
         if pt.scene.outputs["shock_time"]:
             numerical = (shock or {}).get("numerical") or {}
             row["predicted"] = (shock or {}).get("predicted", math.nan)
@@ -57,16 +63,42 @@ def point_rows(points, records: dict, columns: dict) -> list[dict]:
     return rows
 
 
+def _profile_times(scene, predicted) -> list[float]:
+    """The point's profile times in lattice time, sorted (empty when none resolves)."""
+    try:
+        return sorted({t.resolve(predicted) for t in scene.outputs["profile_times"] or ()})
+    except ValueError:
+        return []
+
+
 def score_rows(points, records: dict, columns: dict) -> list[dict]:
-    """One row per score record of every finished point."""
+    """One row per score record of every finished point.
+
+    A per-time record (one per snapshot) gets ``time_index``, the position of its ``t``
+    among the point's profile times (what the sweep figures select by, so that times in
+    units of ``T_s`` line up across points), and ``t_over_ts``; every row the point's
+    ``predicted`` shock time."""
+    from ..scores import SCORES
+
     rows = []
     for pt in points:
         rec = records.get(pt.key)
         if not rec or rec["status"] != "ok":
             continue
+        predicted = ((rec["result"].get("shock") or {}).get("predicted"))
+        times = _profile_times(pt.scene, predicted)
         for score in rec["result"].get("scores") or []:
-            rows.append({"point": pt.index,
-                         **{columns[a]: v for a, v in pt.values.items()}, **score})
+            row = {"point": pt.index, **{columns[a]: v for a, v in pt.values.items()},
+                   **score}
+            cls = SCORES.get(score.get("score"))
+            t = score.get("t")
+            if cls is not None and cls.per_time and times and isinstance(t, int | float):
+                row["time_index"] = int(np.argmin(np.abs(np.asarray(times) - t)))
+                row["t_over_ts"] = (t / predicted if isinstance(predicted, int | float)
+                                    and math.isfinite(predicted) and predicted > 0
+                                    else math.nan)
+            row["predicted"] = predicted
+            rows.append(row)
     return rows
 
 
@@ -104,8 +136,57 @@ def _column(values):
     return np.array(["" if v is None else str(v) for v in values], dtype=object), False
 
 
-def to_dataset(rows: Sequence[dict], axis_columns: Sequence[str], grid: bool, attrs: dict):
-    """The point table as an ``xarray.Dataset``.
+def _number(v) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+def score_variables(rows: Sequence[dict], srows: Sequence[dict]) -> dict:
+    """The score rows as variables over ``point`` (and ``profile_time``): name ->
+    (dims, array, attrs).
+
+    A per-time score gives ``<score>__<method>`` over ``(point, profile_time)`` (the
+    k-th of every point's profile times, ``time_index``) and ``<score>__<method>__t``
+    (the lattice time there); a one-record score (``onset``, ``lead_speed``)
+    ``<score>__<method>`` over ``point``. Every other numeric field of the records that
+    is not a parameter of the score (a spread, a bracket such as ``t_before``, a side
+    result) is one more variable ``<score>__<method>__<field>`` of the same shape; NaN
+    where a point has no record.
+    """
+    from ..scores import SCORES, get_score
+
+    index = {r["point"]: i for i, r in enumerate(rows)}
+    table = set(rows[0]) if rows else set()  # the axes and scene columns, not statistics
+    times = 1 + max((int(r["time_index"]) for r in srows if r.get("time_index") is not None),
+                    default=-1)
+    out: dict = {}
+    for r in srows:
+        score, method = r["score"], r["method"]
+        cls = SCORES.get(score)
+        if cls is None or r["point"] not in index:
+            continue
+        params = set(get_score(score).describe())
+        per_time = r.get("time_index") is not None
+        shape = (len(rows), times) if per_time else (len(rows),)
+        dims = ("point", "profile_time") if per_time else ("point",)
+        where = (index[r["point"]], int(r["time_index"])) if per_time else index[r["point"]]
+        fields = ["value", *(["t"] if per_time else []),
+                  *(k for k, v in r.items() if k not in _NOT_VARIABLES and k != "value"
+                    and k not in params and _number(v) and not k.startswith("_")
+                    and k not in table)]
+        for f in fields:
+            name = f"{score}__{method}" + ("" if f == "value" else f"__{f}")
+            if name not in out:
+                out[name] = (dims, np.full(shape, np.nan), {"score": score, "method": method,
+                                                            "field": f})
+            v = r.get(f)
+            out[name][1][where] = math.nan if v is None else float(v)
+    return out
+
+
+def to_dataset(rows: Sequence[dict], axis_columns: Sequence[str], grid: bool, attrs: dict,
+               scores: Sequence[dict] = ()):
+    """The point table (and the ``scores`` rows, :func:`score_variables`) as an
+    ``xarray.Dataset``.
 
     With ``grid`` and every point present, the variables are laid out over the axes
     (``ds.sel(p=1.5, delta0=1e-3)``); otherwise over ``point`` with the axes as
@@ -118,6 +199,7 @@ def to_dataset(rows: Sequence[dict], axis_columns: Sequence[str], grid: bool, at
     for k in keys:
         col, boolean = _column([r.get(k) for r in rows])
         data[k] = ("point", col, {"boolean": "1"} if boolean else {})
+    data.update(score_variables(rows, scores))
     ds = xr.Dataset({k: v for k, v in data.items() if k not in axis_columns},
                     coords={k: data[k] for k in axis_columns}, attrs=attrs)
     complete = rows and all(r["status"] != "missing" for r in rows)
@@ -131,96 +213,10 @@ def to_dataset(rows: Sequence[dict], axis_columns: Sequence[str], grid: bool, at
     return ds
 
 
-# --- figures ----------------------------------------------------------------------------
+def figures(rows: Sequence[dict], srows: Sequence[dict], axis_columns: Sequence[str],
+            title: str | None = None) -> dict:
+    """File name -> (figure, caption) for every numeric axis with more than one value
+    (:func:`compare.figures.summary_figures`)."""
+    from ..figures import summary_figures
 
-def _numeric(rows, col):
-    vals = [r.get(col) for r in rows]
-    return all(isinstance(v, int | float) and not isinstance(v, bool) for v in vals)
-
-
-def _log(values) -> bool:
-    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], float)
-    return v.size > 1 and bool((v > 0).all()) and v.max() / v.min() >= 50
-
-
-def _groups(rows, others):
-    groups: dict = {}
-    for r in rows:
-        groups.setdefault(tuple(r.get(o) for o in others), []).append(r)
-    return list(groups.items())[:_MAX_LINES]
-
-
-def _label(others, values):
-    return ", ".join(f"{o}={v:g}" if isinstance(v, float) else f"{o}={v}"
-                     for o, v in zip(others, values, strict=True))
-
-
-def _shock_figure(rows, col, others) -> Figure:
-    fig = Figure(figsize=(6.4, 4.2), layout="constrained")
-    ax = fig.subplots()
-    colors = [f"C{i}" for i in range(10)]
-    ys = []
-    for i, (values, group) in enumerate(_groups(rows, others)):
-        group = sorted(group, key=lambda r: r[col])
-        x = np.array([r[col] for r in group], float)
-        color = colors[i % len(colors)] if others else "k"
-        label = _label(others, values)
-        for key, marker, ls, name in (("numerical", "s", "-", "numerical"),
-                                      ("predicted", "o", "--", "predicted")):
-            y = np.array([math.nan if r.get(key) is None else float(r[key]) for r in group])
-            ys += list(y)
-            ax.plot(x, y, marker=marker, ls=ls, mfc="none", ms=6, color=color,
-                    label=f"{name} {label}".strip())
-    if _log([r[col] for r in rows]):
-        ax.set_xscale("log")
-    if _log(ys):
-        ax.set_yscale("log")
-    ax.set(xlabel=col, ylabel="shock time $t_s$ (lattice)",
-           title=f"shock time against {col}: numerical (squares), predicted (circles)")
-    ax.legend(fontsize="small")
-    return fig
-
-
-def _scores_figure(srows, col, others) -> Figure | None:
-    names = sorted({(r["score"], r["method"]) for r in srows})
-    scores = sorted({s for s, _ in names})
-    fig = Figure(figsize=(4.2 * len(scores), 3.8), layout="constrained")
-    axes = fig.subplots(1, len(scores), squeeze=False)[0]
-    for ax, score in zip(axes, scores, strict=True):
-        rows = [r for r in srows if r["score"] == score]
-        last = max((r["t"] for r in rows if r.get("t") is not None and np.isfinite(r["t"])),
-                   default=None)
-        if last is not None:
-            rows = [r for r in rows if r.get("t") == last] or rows
-        for method in sorted({r["method"] for r in rows}):
-            for values, group in _groups([r for r in rows if r["method"] == method], others):
-                group = sorted(group, key=lambda r: r[col])
-                x = np.array([r[col] for r in group], float)
-                y = np.array([math.nan if r.get("value") is None else r["value"]
-                              for r in group], float)
-                ax.plot(x, y, marker="o", label=f"{method} {_label(others, values)}".strip())
-        if _log([r[col] for r in rows]):
-            ax.set_xscale("log")
-        when = "" if last is None else f" at t = {last:g}"
-        ax.set(xlabel=col, title=f"{score}{when}")
-        ax.legend(fontsize="small")
-    return fig
-
-
-def figures(rows: Sequence[dict], srows: Sequence[dict], axis_columns: Sequence[str]) -> dict:
-    """File name -> (figure, caption) for every numeric axis with more than one value."""
-    out = {}
-    finished = [r for r in rows if r["status"] == "ok"]
-    for col in axis_columns:
-        if not finished or not _numeric(finished, col) or len({r[col] for r in finished}) < 2:
-            continue
-        others = [c for c in axis_columns if c != col]
-        if "predicted" in finished[0]:
-            out[f"shock_time_vs_{col}.png"] = (
-                _shock_figure(finished, col, others),
-                f"predicted (circles, dashed) and numerical (squares) shock time against {col}")
-        if srows and _numeric(srows, col):
-            out[f"scores_vs_{col}.png"] = (
-                _scores_figure(srows, col, others),
-                f"scores against {col}, each at the last profile time")
-    return out
+    return summary_figures(rows, srows, axis_columns, title=title)

@@ -1,10 +1,11 @@
-"""The figures of a report, in the style of the paper's Figs 1-4 (matplotlib, Agg).
+"""The figures of one scene's result, in the style of the paper's Figs 1-2.
 
-Every function returns a fresh :class:`matplotlib.figure.Figure` built without
-``pyplot``, so no global figure state is created or leaked; save it with
-``fig.savefig(path)``. Lattice curves are solid black; the continuum methods dashed,
-the first of them (``characteristics`` when present) red as in the paper. Space is
-``X = eps n``, time the lattice time ``t`` (continuum snapshots sit at ``T = eps t``).
+Profiles offset by time, the space-time strain of the lattice record with the shock
+times, and the scores against time.  Lattice curves are solid black; the continuum
+methods dashed, the first of them (``characteristics`` when present) red as in the
+paper. Space is ``X = eps n``, time the lattice time ``t`` (continuum snapshots sit at
+``T = eps t``). :func:`scene_figures` draws only what the result holds, each with a
+caption that names only what that figure shows.
 """
 
 from __future__ import annotations
@@ -15,28 +16,14 @@ from collections.abc import Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-__all__ = ["as_float", "method_colors", "profiles", "scene_figures", "score_series",
-           "scores_over_time", "shock_time_vs", "spacetime", "sweep_figures"]
+from ._style import PALETTE, PREDICTED_GREY, as_float, method_colors
 
-#: Colours of the continuum methods after the first (which is red).
-PALETTE = ("tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:cyan",
-           "tab:pink", "tab:olive")
-#: Grey of the predicted shock-time line (the paper's Figs 1-2, right column).
-PREDICTED_GREY = "0.55"
+__all__ = ["profiles", "scene_figures", "score_series", "scores_over_time", "spacetime"]
+
 #: Vertical spacing of the offset profiles, in units of the largest lattice strain.
 OFFSET = 1.2
 #: Fraction of the largest strain below which a profile counts as quiet (sets the x range).
 QUIET = 2e-2
-
-
-def method_colors(methods: Sequence[str]) -> dict[str, str]:
-    """Colour of each continuum method: red for ``characteristics`` (or the first), then
-    :data:`PALETTE` in order."""
-    ordered = sorted(dict.fromkeys(methods), key=lambda m: m != "characteristics")
-    colors = {}
-    for i, method in enumerate(ordered):
-        colors[method] = "tab:red" if i == 0 else PALETTE[(i - 1) % len(PALETTE)]
-    return colors
 
 
 def _snapshot(field, time: float) -> np.ndarray | None:
@@ -90,21 +77,26 @@ def profiles(result, inset: bool = True) -> Figure:
     run = result.lattice
     if run is None:
         raise ValueError("`result.lattice` is None: profiles need the lattice snapshots")
+    if np.asarray(run.t).size == 0:
+        raise ValueError("`result.lattice` holds no snapshot (no [outputs] profile_times): "
+                         "profiles need at least one")
     eps = float(result.scene.eps)
     X = eps * np.asarray(run.n, dtype=float)
     scale = float(np.max(np.abs(run.strain))) or 1.0
     colors = method_colors(list(result.continuum))
     fig = Figure(figsize=(6.4, 6.0), layout="constrained")
     ax = fig.add_subplot()
+    drawn = set()
     for k, t in enumerate(run.t):
         base = OFFSET * k
         ax.plot(X, run.strain[k] / scale + base, color="k", lw=1.4,
                 label="lattice" if k == 0 else None)
         for method, field in result.continuum.items():
             row = _snapshot(field, eps * t)
-            if row is not None:
+            if row is not None:  # a method's label on its first drawn snapshot
                 ax.plot(field.x, row / scale + base, ls="--", lw=1.2, color=colors[method],
-                        label=method if k == 0 else None)
+                        label=None if method in drawn else method)
+                drawn.add(method)
     baselines = OFFSET * np.arange(len(run.t))
     ax.set_yticks(baselines, [f"t = {t:.4g}" for t in run.t])
     ax.set_xlim(*_active_range(X, run.strain))
@@ -190,64 +182,18 @@ def spacetime(result) -> Figure:
     return fig
 
 
-def shock_time_vs(table: Sequence[dict], axis: str, log: bool = False) -> Figure:
-    """Numerical against predicted shock time over ``p`` or ``delta0`` (Figs 3-4).
-
-    Parameters
-    ----------
-    table : sequence of dict
-        Records with keys ``"p"``, ``"delta0"``, ``"predicted"``, ``"numerical"``
-        (lattice times; NaN or None where missing).
-    axis : {"p", "delta0"}
-        The horizontal variable; one panel per value of the other one.
-    log : bool
-        Log-log axes (Fig 4); records with a non-positive ``axis`` value are left out.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        One axes per panel, each with two lines: numerical (black squares) and
-        predicted (red circles).
-    """
-    if axis not in ("p", "delta0"):
-        raise ValueError(f"`axis` must be 'p' or 'delta0', got {axis!r}")
-    other = "delta0" if axis == "p" else "p"
-    groups = sorted({float(r[other]) for r in table})
-    if not groups:
-        raise ValueError("`table` is empty: nothing to plot")
-    fig = Figure(figsize=(4.2 * len(groups), 3.8), layout="constrained")
-    axes = fig.subplots(1, len(groups), squeeze=False)[0]
-    for ax, value in zip(axes, groups, strict=True):
-        rows = sorted((r for r in table if float(r[other]) == value), key=lambda r: r[axis])
-        if log:
-            rows = [r for r in rows if float(r[axis]) > 0]
-        x = np.array([float(r[axis]) for r in rows])
-        for key, style, label in (("numerical", dict(marker="s", color="k"), "numerical"),
-                                  ("predicted", dict(marker="o", color="tab:red"),
-                                   "predicted")):
-            y = np.array([np.nan if r[key] is None else float(r[key]) for r in rows])
-            ax.plot(x, y, ls="none", mfc="none", ms=7, mew=1.5, label=label, **style)
-        if log:
-            ax.set(xscale="log", yscale="log")
-        name = {"p": "p", "delta0": r"$\delta_0$"}
-        ax.set(xlabel=name[axis], ylabel="shock time $t_s$",
-               title=f"{name[other]} = {value:g}")
-        ax.legend(fontsize=8)
-    return fig
-
-
-def as_float(value) -> float:
-    """``float(value)``, or NaN for None and non-numbers."""
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        return math.nan
-
-
 def score_series(records: Sequence[dict]) -> dict[str, dict[str, list[tuple[float, float]]]]:
-    """Score -> method -> sorted ``(t, value)`` pairs of the records with finite both."""
+    """Score -> method -> sorted ``(t, value)`` pairs of the records with finite both.
+
+    Only the per-time scores (one record per snapshot): a one-record score such as
+    ``onset`` (its value is itself a time) or ``lead_speed`` is no curve over time."""
+    from ..scores import SCORES
+
     points: dict[str, dict[str, list]] = {}
     for rec in records:
+        cls = SCORES.get(rec.get("score"))
+        if cls is not None and not cls.per_time:
+            continue
         t, v = as_float(rec.get("t")), as_float(rec.get("value"))
         if math.isfinite(t) and math.isfinite(v):
             points.setdefault(rec["score"], {}).setdefault(rec["method"], []).append((t, v))
@@ -290,43 +236,91 @@ def scores_over_time(result) -> Figure:
     return fig
 
 
+def _legend(fig) -> list[str]:
+    return fig.axes[0].get_legend_handles_labels()[1] if fig.axes else []
+
+
+def _profiles_caption(fig) -> str:
+    methods = [m for m in _legend(fig) if m != "lattice"]
+    return ("strain profiles offset by time, lattice (solid black)"
+            + (f" and continuum {', '.join(methods)} (dashed)" if methods else ""))
+
+
+def _spacetime_caption(fig) -> str:
+    labels = _legend(fig)
+    parts = (["the predicted shock time (grey line)"]
+             if any(x.startswith("predicted") for x in labels) else [])
+    parts += (["the numerical shock times (dashed lines)"]
+              if any(x.startswith("numerical") for x in labels) else [])
+    return "space-time strain of the lattice" + (f" with {' and '.join(parts)}"
+                                                  if parts else "")
+
+
+def _scores_caption(fig) -> str:
+    titles = [ax.get_title() for ax in fig.axes if ax.get_visible()]
+    return f"{', '.join(titles)} against lattice time t, one line per continuum method"
+
+
 def scene_figures(result) -> dict[str, tuple[Figure, str]]:
     """The figures of one result that it holds the data for: name -> (figure, caption).
 
-    ``profiles`` (needs the lattice), ``spacetime`` (its space-time record), ``scores``
-    (a score record with finite ``t`` and ``value``), in this order.
+    ``profiles`` (lattice snapshots), ``spacetime`` (the lattice's space-time record, two
+    rows at least), ``scores`` (a per-time score record with finite ``t`` and
+    ``value``), in this order. Each caption is read off the figure drawn (its legend
+    and panel titles), so it names only what the figure shows.
     """
+    import compare.figures as family  # looked up at call time: a caller may wrap them
+
     run, name = result.lattice, result.scene.name
+    record = None if run is None else getattr(run, "record_t", None)
     wanted = (
-        ("profiles", run is not None, profiles,
-         "strain profiles, lattice (black) and continuum (dashed), offset by time"),
-        ("spacetime", run is not None and getattr(run, "record_t", None) is not None,
-         spacetime, "space-time strain with the predicted shock time (grey) and the "
-                    "numerical ones (dashed)"),
-        ("scores", bool(score_series(result.scores)), scores_over_time, "scores against time"),
+        ("profiles", run is not None and np.asarray(run.t).size > 0, family.profiles,
+         _profiles_caption),
+        ("spacetime", record is not None and np.asarray(record).size > 1, family.spacetime,
+         _spacetime_caption),
+        ("scores", bool(score_series(result.scores)), family.scores_over_time,
+         _scores_caption),
     )
-    return {key: (make(result), f"{name}: {caption}")
-            for key, present, make, caption in wanted if present}
-
-
-def _sweep_rows(table: Sequence[dict], axis: str, log: bool) -> list[dict]:
-    """The rows of the sweeps along ``axis`` (rows grouped by ``"figure"`` when given)."""
-    groups: dict = {}
-    for row in table:
-        if not log or float(row[axis]) > 0:
-            groups.setdefault(row.get("figure"), []).append(row)
-    return [r for rows in groups.values() if len({float(r[axis]) for r in rows}) > 1
-            for r in rows]
-
-
-def sweep_figures(table: Sequence[dict]) -> dict[str, tuple[Figure, str]]:
-    """Figs 3-4 of a shock-time table: ``shock_time_vs_p`` and (log-log)
-    ``shock_time_vs_delta0``, each drawn from the sweeps that vary that parameter."""
     out = {}
-    for axis, log in (("p", False), ("delta0", True)):
-        rows = _sweep_rows(table, axis, log)
-        if rows:
-            out[f"shock_time_vs_{axis}"] = (
-                shock_time_vs(rows, axis, log=log),
-                f"shock time against {axis}: numerical (black squares), predicted (red circles)")
+    for key, present, make, caption in wanted:
+        if present:
+            fig = make(result)
+            out[key] = (fig, f"{name}: {caption(fig)}")
     return out
+
+
+def spacetime_panels(panels: Sequence[dict], suptitle: str = "") -> Figure:
+    """Space-time strain of several lattice runs side by side (the demo's figure).
+
+    Parameters
+    ----------
+    panels : sequence of dict
+        Each ``{"title", "n", "t", "strain"}`` (contact indices, record times, the
+        record (n_t, n_c)) and optionally ``"t_s"`` (a predicted shock time, drawn as a
+        grey line with its value in the legend) and ``"xlim"``.
+    suptitle : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per panel, sharing the time axis, each with its colour bar.
+    """
+    if not panels:
+        raise ValueError("`panels` is empty: nothing to plot")
+    fig = Figure(figsize=(4.0 * len(panels), 4.0), layout="constrained")
+    axes = fig.subplots(1, len(panels), sharey=True, squeeze=False)[0]
+    for ax, panel in zip(axes, panels, strict=True):
+        mesh = ax.pcolormesh(panel["n"], panel["t"], panel["strain"], shading="auto",
+                             cmap="viridis", rasterized=True)
+        ts = panel.get("t_s")
+        if ts is not None and math.isfinite(ts):
+            ax.axhline(ts, color=PREDICTED_GREY, lw=1.5, label=f"predicted $t_s$ = {ts:.1f}")
+            ax.legend(loc="upper left", fontsize=8)
+        ax.set(title=panel["title"], xlabel="contact n")
+        if panel.get("xlim") is not None:
+            ax.set_xlim(*panel["xlim"])
+        fig.colorbar(mesh, ax=ax, label="strain $y_n$")
+    axes[0].set_ylabel("t")
+    if suptitle:
+        fig.suptitle(suptitle, fontsize=10)
+    return fig
