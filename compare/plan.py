@@ -107,6 +107,9 @@ class Plan:
             lines.append(f"continuum {method}: {at} ({why})")
         if self.scores:
             lines.append(f"scores: {', '.join(self.scores)} for every method at common times")
+        if "onset" in self.scores and self.record:
+            lines.append(f"onset: on the space-time record every {self.record:g}, each "
+                         "method solved at the record's times")
         return lines
 
 
@@ -154,7 +157,9 @@ def plan(scene: Scene) -> Plan:
     if lattice and end <= 0.0:
         raise SceneError(f"{scene.source}: [outputs] asks for the lattice but every time is "
                          "0; give a later profile time")
-    record = out["resolution"] if (out["spacetime"] or numerical) and lattice else None
+    onset = "onset" in out["scores"]  # found on the space-time record, at `resolution`
+    record = (out["resolution"] if (out["spacetime"] or numerical or onset) and lattice
+              else None)
     if out["spacetime"] and record is not None and end / record > 4000:
         record = end / 4000
 

@@ -161,6 +161,46 @@ def _scores_blocks(records: list, image: Image | None) -> list:
     return blocks + ([image] if image is not None else [])
 
 
+#: Scores relative to the amplitude: their onset tolerance reads as a percentage.
+RELATIVE = ("l1", "l2", "linf")
+
+
+def onset_sentences(records: Sequence[dict], predicted: float | None) -> list[str]:
+    """One sentence per ``onset`` record: when each method parts from the lattice.
+
+    ``"lattice and wave_propagation differ by more than 5 % (linf) after t = 41.75 +-
+    0.25 (0.77 T_s)"``: the middle of the bracket ``(t_before, t]`` and its half-width
+    (half the record interval when found on the space-time record), in units of the
+    predicted shock time when there is one; or that they stay within it up to the last
+    time searched."""
+    out = []
+    for r in records:
+        if r.get("score") != "onset":
+            continue
+        tol, base = figures.as_float(r.get("tolerance")), r.get("base", "linf")
+        by = (f"{100 * tol:.3g} % ({base})" if base in RELATIVE else f"{tol:.3g} in {base}")
+        t, before = figures.as_float(r.get("t")), figures.as_float(r.get("t_before"))
+        where = " on the space-time record" if r.get("on") == "record" else ""
+        if math.isfinite(t):
+            mid, half = ((t + before) / 2, (t - before) / 2) if math.isfinite(before) else (
+                t, 0.0)
+            ts = figures.as_float(predicted)
+            units = f" ({mid / ts:.2f} T_s)" if math.isfinite(ts) and ts > 0 else ""
+            out.append(f"lattice and {r['method']} differ by more than {by} after "
+                       f"t = {mid:.4g} +- {half:.2g}{units}{where}.")
+        else:
+            until = figures.as_float(r.get("until"))
+            upto = f" up to t = {until:.4g}" if math.isfinite(until) else ""
+            out.append(f"lattice and {r['method']} stay within {by}{upto}{where}.")
+    return out
+
+
+def _onset_blocks(result) -> list:
+    shock = result.shock
+    lines = onset_sentences(result.scores, None if shock is None else shock.predicted)
+    return [Heading("When they part"), Items(tuple(lines))] if lines else []
+
+
 def _dict_table(title: str, d: dict, header: tuple) -> list:
     if not d:
         return []
@@ -271,6 +311,7 @@ def write_report(result, out) -> list[Path]:
     images: dict[str, bytes] = {}
     blocks, scores_image = _result_blocks(result, images, 2, "", "[scene.toml](scene.toml)")
     blocks.insert(0, Heading(f"hertzshock report: {result.scene.name}", 1))
+    blocks += _onset_blocks(result)
     blocks += _scores_blocks(result.scores, scores_image)
     blocks += _dict_table("Timings", result.timings, ("stage", "seconds"))
     blocks += _dict_table("Versions", result.versions, ("package", "version"))

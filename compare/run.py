@@ -9,6 +9,7 @@ import dataclasses
 import math
 import os
 import time as _time
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -107,10 +108,45 @@ def _continuum(scene, pl, run, timings) -> dict:
     return fields
 
 
+def _score_set(scene, names) -> dict:
+    """Score name -> its parameters from ``[outputs] score_params`` (default: none)."""
+    return {name: dict(scene.outputs.get("score_params", {}).get(name, {})) for name in names}
+
+
+def _onset_on_record(scene, pl, run, timings) -> list:
+    """The ``onset`` records, found on the lattice's space-time record (every
+    ``pl.record`` in lattice time) against each method solved at the record's times:
+    the bracket is one record interval. Characteristics stop at the predicted shock
+    time; ``until`` is the last time searched."""
+    from .align import align
+    from .scores import evaluate, records_to_table
+
+    if "onset" not in pl.scores or run.record_t is None or not pl.continuum:
+        return []
+    record_t = np.asarray(run.record_t, dtype=float)
+    times = {m: tuple(scene.eps * t for t in record_t
+                      if m != "characteristics" or pl.t_s is None or t <= pl.t_s)
+             for m in pl.continuum}
+    own: dict = {}
+    fields = _continuum(scene, dataclasses.replace(pl, continuum=times), run, own)
+    records = []
+    for method, field in fields.items():
+        k = field.t.size
+        on = SimpleNamespace(t=record_t[:k], n=run.n, strain=run.record_strain[:k])
+        al = align(on, field, scene.eps, amplitude=scene.initial["a"])
+        for row in records_to_table(evaluate(al, _score_set(scene, ["onset"])), nan=math.nan):
+            records.append({"method": method, **row, "on": "record",
+                            "resolution": pl.record, "until": float(record_t[k - 1])})
+    timings["onset"] = sum(own.values())
+    return records
+
+
 def _scores(scene, pl, run, fields) -> tuple[dict, list]:
     from .align import align
     from .scores import evaluate, records_to_table
 
+    on_record = pl.record is not None and run.record_t is not None
+    names = [n for n in pl.scores if not (n == "onset" and on_record)]
     aligned, records = {}, []
     for method, field in fields.items():
         keep = np.isclose(run.t[:, None] * scene.eps, field.t[None, :], rtol=1e-12,
@@ -118,7 +154,8 @@ def _scores(scene, pl, run, fields) -> tuple[dict, list]:
         sub = dataclasses.replace(run, t=run.t[keep], strain=run.strain[keep],
                                   velocity=run.velocity[keep], energy=run.energy[keep])
         aligned[method] = align(sub, field, scene.eps, amplitude=scene.initial["a"])
-        rows = records_to_table(evaluate(aligned[method], pl.scores), nan=math.nan)
+        rows = records_to_table(evaluate(aligned[method], _score_set(scene, names)),
+                                nan=math.nan)
         records += [{"method": method, **row} for row in rows]
     return aligned, records
 
@@ -143,6 +180,8 @@ def run(scene: Scene | str) -> SceneResult:
     shock = _shock_times(scene, pl, lattice_run, detectors) if pl.prediction else None
     fields = _continuum(scene, pl, lattice_run, timings) if lattice_run is not None else {}
     aligned, records = _scores(scene, pl, lattice_run, fields) if pl.scores else ({}, [])
+    if pl.scores and lattice_run is not None:
+        records += _onset_on_record(scene, pl, lattice_run, timings)
     timings["total"] = _time.perf_counter() - start
     return SceneResult(scene=scene, plan=pl, lattice=lattice_run, continuum=fields,
                        aligned=aligned, shock=shock, scores=records, timings=timings,

@@ -151,6 +151,22 @@ def _names(registry_name):
     return check
 
 
+def _score_params(v):
+    """``{score name = {parameter = value, ...}}``, each set checked by building the score."""
+    from .scores import get_score
+
+    if not isinstance(v, dict) or not all(isinstance(x, dict) for x in v.values()):
+        raise ValueError("a table { <score> = { <parameter> = <value>, ... } } (e.g. "
+                         "{ onset = { tolerance = 0.05 } })")
+    for name, params in v.items():
+        try:
+            get_score(name, **params)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"parameters of a score in [outputs] scores: {name}: "
+                             f"{' '.join(str(exc).split())}") from None
+    return {name: dict(params) for name, params in v.items()}
+
+
 def _striker(v):
     if not isinstance(v, dict) or set(v) - {"velocity", "bead"} or "velocity" not in v:
         raise ValueError("a table { velocity = <number>, bead = <integer, default 0> }")
@@ -203,7 +219,8 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
                 "detectors": (_names("detectors"), ("hump", "paper")),
                 "resolution": (_number(0, 1e6, lo_open=True), 0.5),
                 "theta": (_optional(_number(0, 1, lo_open=True, hi_open=True)), None),
-                "scores": (_names("scores"), ())},
+                "scores": (_names("scores"), ()),
+                "score_params": (_score_params, {})},
 }
 LATTICE_SOLVER = {"integrator": (_string, "auto"),
                   "dt": (_optional(_number(0, 1e3, lo_open=True)), None)}
@@ -323,6 +340,10 @@ class Scene:
         if needs_continuum and not self.continuum_methods:
             raise SceneError(f"{self.source}: [outputs] scores need a continuum method: add a "
                              "[solvers.<method>] table (e.g. [solvers.characteristics])")
+        if extra := sorted(set(self.outputs["score_params"]) - set(self.outputs["scores"])):
+            raise SceneError(f"{self.source}: [outputs] score_params sets {extra[0]!r}, "
+                             "which is not in [outputs] scores; allowed: "
+                             f"{', '.join(self.outputs['scores']) or 'a score listed there'}")
         if self.outputs["scores"] and not self.outputs["profile_times"]:
             raise SceneError(f"{self.source}: [outputs] scores need [outputs] profile_times "
                              "(the times at which lattice and continuum are compared)")
