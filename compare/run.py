@@ -110,7 +110,8 @@ def _continuum(scene, pl, run, timings) -> dict:
 
 def _score_set(scene, names) -> dict:
     """Score name -> its parameters from ``[outputs] score_params`` (default: none)."""
-    return {name: dict(scene.outputs.get("score_params", {}).get(name, {})) for name in names}
+    given = scene.outputs.get("score_params") or {}
+    return {name: dict(given.get(name, {})) for name in names}
 
 
 def _onset_on_record(scene, pl, run, timings) -> list:

@@ -220,7 +220,7 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
                 "resolution": (_number(0, 1e6, lo_open=True), 0.5),
                 "theta": (_optional(_number(0, 1, lo_open=True, hi_open=True)), None),
                 "scores": (_names("scores"), ()),
-                "score_params": (_score_params, {})},
+                "score_params": (_optional(_score_params), None)},
 }
 LATTICE_SOLVER = {"integrator": (_string, "auto"),
                   "dt": (_optional(_number(0, 1e3, lo_open=True)), None)}
@@ -340,7 +340,8 @@ class Scene:
         if needs_continuum and not self.continuum_methods:
             raise SceneError(f"{self.source}: [outputs] scores need a continuum method: add a "
                              "[solvers.<method>] table (e.g. [solvers.characteristics])")
-        if extra := sorted(set(self.outputs["score_params"]) - set(self.outputs["scores"])):
+        given = self.outputs["score_params"] or {}
+        if extra := sorted(set(given) - set(self.outputs["scores"])):
             raise SceneError(f"{self.source}: [outputs] score_params sets {extra[0]!r}, "
                              "which is not in [outputs] scores; allowed: "
                              f"{', '.join(self.outputs['scores']) or 'a score listed there'}")

@@ -215,12 +215,16 @@ def scores_over_time(result) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        One axes per score that has a drawable record, one line per method.
+        One axes per score that has a drawable record, one line per method; with a
+        finite predicted shock time a top axis in units of it.
     """
     points = score_series(result.scores)
     if not points:
         raise ValueError("`result.scores` has no record with a finite `t` and `value`")
     colors = method_colors(list(result.continuum) + [m for s in points.values() for m in s])
+    shock = getattr(result, "shock", None)
+    ts = None if shock is None else as_float(shock.predicted)
+    ts = ts if ts is not None and math.isfinite(ts) and ts > 0 else None
     ncols = min(3, len(points))
     nrows = math.ceil(len(points) / ncols)
     fig = Figure(figsize=(4.0 * ncols, 3.2 * nrows), layout="constrained")
@@ -230,6 +234,9 @@ def scores_over_time(result) -> Figure:
             ax.plot([p[0] for p in tv], [p[1] for p in tv], "o-", ms=3, color=colors[method],
                     label=method)
         ax.set(title=score, xlabel="t")
+        if ts is not None:
+            top = ax.secondary_xaxis("top", functions=(lambda t: t / ts, lambda x: x * ts))
+            top.set_xlabel("t / $T_s$ (predicted)", fontsize=7)
         ax.legend(fontsize=7)
     for ax in axes[len(points):]:
         ax.set_visible(False)

@@ -108,6 +108,8 @@ def shock_time_vs(table: Sequence[dict], axis: str, log: bool | None = False,
         for col, style in (("numerical", dict(marker="s", color="k")),
                            ("predicted", dict(marker="o", color="tab:red"))):
             y = np.array([as_float(r.get(col)) for r in group])
+            if not np.isfinite(y).any():
+                continue  # nothing to draw: no line, no legend entry
             ys += list(y)
             ax.plot(x, y, ls="none", mfc="none", ms=7, mew=1.5, label=col, **style)
         if log or (log is None and _wide(x)):
@@ -116,7 +118,8 @@ def shock_time_vs(table: Sequence[dict], axis: str, log: bool | None = False,
             ax.set_yscale("log")
         ax.set(xlabel=_name(axis), ylabel="shock time $t_s$ (lattice)",
                title=_panel_title(panels, key) if panels else "")
-        ax.legend(fontsize=8)
+        if ax.lines:
+            ax.legend(fontsize=8)
     if title:
         fig.suptitle(title, fontsize=10)
     return fig
@@ -179,7 +182,8 @@ def scores_vs(srows: Sequence[dict], axis: str, title: str | None = None) -> Fig
             x = np.array([as_float(r[axis]) for r in group])
             y = np.array([as_float(r.get("value")) / (as_float(r["predicted"]) if in_ts
                                                        else 1.0) for r in group])
-            ax.plot(x, y, marker="o", ms=4, label=f"{method} {other}".strip())
+            if np.isfinite(y).any():
+                ax.plot(x, y, marker="o", ms=4, label=f"{method} {other}".strip())
         if _wide([as_float(r[axis]) for r in rows]):
             ax.set_xscale("log")
         if k is not None:
@@ -189,7 +193,8 @@ def scores_vs(srows: Sequence[dict], axis: str, title: str | None = None) -> Fig
                 f"{score} (lattice time)" if score == "onset" else score)
         ax.set(xlabel=_name(axis), title=name)
         ax.title.set_fontsize(9)
-        ax.legend(fontsize=7)
+        if ax.lines:
+            ax.legend(fontsize=7)
     if title:
         fig.suptitle(title, fontsize=10)
     return fig
