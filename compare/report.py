@@ -172,7 +172,9 @@ def onset_sentences(records: Sequence[dict], predicted: float | None) -> list[st
     0.25 (0.77 T_s)"``: the middle of the bracket ``(t_before, t]`` and its half-width
     (half the record interval when found on the space-time record), in units of the
     predicted shock time when there is one; or that they stay within it up to the last
-    time searched."""
+    time searched. A record aggregated over sub-bead phases (``phases`` > 1, ``value``
+    their median onset, ``min`` and ``max`` their range) is stated at the median, with
+    the range."""
     out = []
     for r in records:
         if r.get("score") != "onset":
@@ -181,13 +183,19 @@ def onset_sentences(records: Sequence[dict], predicted: float | None) -> list[st
         by = (f"{100 * tol:.3g} % ({base})" if base in RELATIVE else f"{tol:.3g} in {base}")
         t, before = figures.as_float(r.get("t")), figures.as_float(r.get("t_before"))
         where = " on the space-time record" if r.get("on") == "record" else ""
+        phases = r.get("phases") or 1
+        spread = ""
+        if phases > 1 and math.isfinite(figures.as_float(r.get("value"))):
+            t = figures.as_float(r["value"])  # the median first time beyond
+            spread = (f"; over {phases} sub-bead phases t = {figures.as_float(r['min']):.4g}"
+                      f" .. {figures.as_float(r['max']):.4g}")
         if math.isfinite(t):
-            mid, half = ((t + before) / 2, (t - before) / 2) if math.isfinite(before) else (
-                t, 0.0)
+            half = (figures.as_float(r.get("t")) - before) / 2 if math.isfinite(before) else 0.0
+            mid = t - half
             ts = figures.as_float(predicted)
             units = f" ({mid / ts:.2f} T_s)" if math.isfinite(ts) and ts > 0 else ""
             out.append(f"lattice and {r['method']} differ by more than {by} after "
-                       f"t = {mid:.4g} +- {half:.2g}{units}{where}.")
+                       f"t = {mid:.4g} +- {half:.2g}{units}{where}{spread}.")
         else:
             until = figures.as_float(r.get("until"))
             upto = f" up to t = {until:.4g}" if math.isfinite(until) else ""

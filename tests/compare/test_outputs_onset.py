@@ -47,6 +47,12 @@ def test_onset_of_a_synthetic_pair_is_found_within_the_resolution(departure):
     mid = (rec.t + rec.extra["t_before"]) / 2
     assert f"after t = {mid:.4g} +- 0.25 ({mid / (2 * departure):.2f} T_s)" in sentence
     assert "more than 5 % (linf)" in sentence
+    # aggregated over sub-bead phases: stated at the median, with the phases' range
+    row = {"method": "m", **rec.to_dict(), "value": rec.t + 1.0, "min": rec.t,
+           "max": rec.t + 2.0, "phases": 4}
+    sentence = onset_sentences([row], predicted=None)[0]
+    assert f"after t = {mid + 1.0:.4g} +- 0.25" in sentence
+    assert f"over 4 sub-bead phases t = {rec.t:.4g} .. {rec.t + 2.0:.4g}" in sentence
 
 
 def test_onset_of_a_run_is_on_the_record_with_its_tolerance_from_the_scene():
