@@ -177,6 +177,10 @@ def bad_value(table: str, key: str):
         return st.one_of(st.sampled_from(["free", "open", "Fixed"]), st.integers())
     if key == "cells_per_site":
         return st.one_of(st.integers(max_value=0), floats(1, 8), NOT_FINITE, st.text(max_size=3))
+    if key == "score_params":
+        return st.one_of(st.integers(), st.text(max_size=3), st.lists(st.integers(), max_size=2),
+                         st.sampled_from([{"nope": {}}, {"onset": {"tolerance": -1.0}},
+                                          {"linf": 3}, {"linf": {"region_tol": 2.0}}]))
     raise KeyError((table, key))
 
 
