@@ -114,30 +114,58 @@ def _score_set(scene, names) -> dict:
     return {name: dict(given.get(name, {})) for name in names}
 
 
+#: An exact method's cost is per output time: its onset is searched on every
+#: ONSET_STRIDE-th record row first, then row by row inside the bracket found.
+ONSET_STRIDE = 8
+
+
 def _onset_on_record(scene, pl, run, timings) -> list:
     """The ``onset`` records, found on the lattice's space-time record (every
     ``pl.record`` in lattice time) against each method solved at the record's times:
     the bracket is one record interval. Characteristics stop at the predicted shock
-    time; ``until`` is the last time searched."""
+    time; ``until`` is the last time searched. A finite-volume method is solved at every
+    record time at once; an exact one (whose cost is per time) at every
+    :data:`ONSET_STRIDE`-th row first, then at every row of the bracket that pass finds
+    (a departure that comes and goes within one stride before the first one seen is
+    not resolved)."""
     from .align import align
-    from .scores import evaluate, records_to_table
+    from .scores import get_score, records_to_table
 
     if "onset" not in pl.scores or run.record_t is None or not pl.continuum:
         return []
+    onset = get_score("onset", **_score_set(scene, ["onset"])["onset"])
     record_t = np.asarray(run.record_t, dtype=float)
-    times = {m: tuple(scene.eps * t for t in record_t
-                      if m != "characteristics" or pl.t_s is None or t <= pl.t_s)
-             for m in pl.continuum}
     own: dict = {}
-    fields = _continuum(scene, dataclasses.replace(pl, continuum=times), run, own)
+
+    def search(rows: dict):
+        """Method -> (onset record, last row searched) on the given record rows."""
+        times = {m: tuple(scene.eps * record_t[k] for k in ks) for m, ks in rows.items()}
+        fields = _continuum(scene, dataclasses.replace(pl, continuum=times), run, own)
+        for m, field in fields.items():
+            ks = np.asarray(rows[m][:field.t.size])
+            on = SimpleNamespace(t=record_t[ks], n=run.n, strain=run.record_strain[ks])
+            al = align(on, field, scene.eps, amplitude=scene.initial["a"])
+            yield m, onset(al)[0], int(ks[-1])
+
+    reach = {m: [k for k, t in enumerate(record_t)
+                 if m != "characteristics" or pl.t_s is None or t <= pl.t_s]
+             for m in pl.continuum}
+    reach = {m: ks for m, ks in reach.items() if ks}
+    coarse = {m: ks if m not in EXACT else sorted({*ks[::ONSET_STRIDE], ks[-1]})
+              for m, ks in reach.items()}
+    found = {m: (rec, last) for m, rec, last in search(coarse)}
+    fine = {}
+    for m, (rec, _) in found.items():
+        if m in EXACT and math.isfinite(rec.t) and math.isfinite(rec.extra["t_before"]):
+            fine[m] = [k for k in reach[m] if rec.extra["t_before"] <= record_t[k] <= rec.t]
+    for m, rec, _ in search(fine):
+        found[m] = (rec, found[m][1])
     records = []
-    for method, field in fields.items():
-        k = field.t.size
-        on = SimpleNamespace(t=record_t[:k], n=run.n, strain=run.record_strain[:k])
-        al = align(on, field, scene.eps, amplitude=scene.initial["a"])
-        for row in records_to_table(evaluate(al, _score_set(scene, ["onset"])), nan=math.nan):
-            records.append({"method": method, **row, "on": "record",
-                            "resolution": pl.record, "until": float(record_t[k - 1])})
+    for m in reach:
+        rec, last = found[m]
+        records.append({"method": m, **records_to_table([rec], nan=math.nan)[0],
+                        "on": "record", "resolution": pl.record,
+                        "until": float(record_t[last])})
     timings["onset"] = sum(own.values())
     return records
 

@@ -55,14 +55,19 @@ def test_onset_of_a_synthetic_pair_is_found_within_the_resolution(departure):
     assert f"over 4 sub-bead phases t = {rec.t:.4g} .. {rec.t + 2.0:.4g}" in sentence
 
 
-def test_onset_of_a_run_is_on_the_record_with_its_tolerance_from_the_scene():
+def test_onset_of_a_run_is_on_the_record_with_its_tolerance_from_the_scene(monkeypatch):
+    import compare.run as runner
+
     scene = _scene({"profile_times": ["0.5 Ts", "2 Ts"], "scores": ["linf", "onset"],
-                    "score_params": {"onset": {"tolerance": 0.03}}, "resolution": 0.5})
+                    "score_params": {"onset": {"tolerance": 0.03}}, "resolution": 1.0})
     result = run(scene)
     (rec,) = [r for r in result.scores if r["score"] == "onset"]
+    monkeypatch.setattr(runner, "ONSET_STRIDE", 1)  # every record row: the same onset
+    (every,) = [r for r in run(scene).scores if r["score"] == "onset"]
+    assert (every["t"], every["t_before"]) == (rec["t"], rec["t_before"])
     assert rec["on"] == "record" and rec["tolerance"] == 0.03
     # the bracket is one record interval, far finer than the profile times (0.5 T_s apart)
-    assert rec["t"] - rec["t_before"] == pytest.approx(0.5, rel=1e-9)
+    assert rec["t"] - rec["t_before"] == pytest.approx(1.0, rel=1e-9)
     assert 0 < rec["t"] < 2 * result.plan.t_s  # (here before the first profile time)
     linf = get_score("linf")
     run_ = result.lattice
