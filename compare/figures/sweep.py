@@ -159,7 +159,9 @@ def scores_vs(srows: Sequence[dict], axis: str, title: str | None = None) -> Fig
     matplotlib.figure.Figure
         One row of panels per profile-time index drawn (at most :data:`MAX_TIMES`), one
         column per per-time score; then one panel per one-record score (``onset``,
-        ``lead_speed``). One line per method (and value of the other axes).
+        ``lead_speed``). One line per method (and value of the other axes); records
+        aggregated over sub-bead phases (``phases`` > 1, ``min``, ``max``) get their
+        range as a band.
     """
     per_time = [r for r in srows if r.get("time_index") is not None]
     single = [r for r in srows if r.get("time_index") is None]
@@ -183,7 +185,8 @@ def scores_vs(srows: Sequence[dict], axis: str, title: str | None = None) -> Fig
             y = np.array([as_float(r.get("value")) / (as_float(r["predicted"]) if in_ts
                                                        else 1.0) for r in group])
             if np.isfinite(y).any():
-                ax.plot(x, y, marker="o", ms=4, label=f"{method} {other}".strip())
+                (line,) = ax.plot(x, y, marker="o", ms=4, label=f"{method} {other}".strip())
+                _spread(ax, x, group, line.get_color(), in_ts)
         if _wide([as_float(r[axis]) for r in rows]):
             ax.set_xscale("log")
         if k is not None:
@@ -198,6 +201,19 @@ def scores_vs(srows: Sequence[dict], axis: str, title: str | None = None) -> Fig
     if title:
         fig.suptitle(title, fontsize=10)
     return fig
+
+
+def _spread(ax, x, group, color, in_ts: bool) -> None:
+    """The [min, max] band of records aggregated over sub-bead phases (``phases`` > 1),
+    labelled as such; nothing for single-phase records."""
+    if not all((r.get("phases") or 1) > 1 for r in group):
+        return
+    scale = np.array([as_float(r["predicted"]) if in_ts else 1.0 for r in group])
+    lo = np.array([as_float(r.get("min")) for r in group]) / scale
+    hi = np.array([as_float(r.get("max")) for r in group]) / scale
+    if np.isfinite(lo).any() and np.isfinite(hi).any():
+        ax.fill_between(x, lo, hi, color=color, alpha=0.2, lw=0,
+                        label=f"[min, max] over {group[0]['phases']} phases")
 
 
 def _lines(rows, axis) -> dict:

@@ -58,3 +58,17 @@ def test_work_precision_shock_part_runs_exactly_the_methods_asked(tmp_path, monk
                     "lattice": True}
     text = (tmp_path / "wp" / "work_precision.md").read_text()
     assert "# work-precision study: fig2b: p = 0.5" in text
+
+
+def test_scores_vs_draws_the_phase_range_only_when_there_is_one():
+    def rows(phases):
+        return [{"point": i, "p": p, "score": "linf", "method": "godunov", "t": 2 * 100 / p,
+                 "value": 0.1 * p, "min": 0.09 * p, "max": 0.12 * p, "phases": phases,
+                 "time_index": 0, "t_over_ts": 2.0, "predicted": 100 / p}
+                for i, p in enumerate((1.5, 2.0, 3.0))]
+
+    (ax,) = [a for a in figures.scores_vs(rows(4), "p").axes if a.get_visible()]
+    assert ax.get_title() == "linf at t = 2 $T_s$" and len(ax.collections) == 1
+    assert "[min, max] over 4 phases" in ax.get_legend_handles_labels()[1]
+    (ax,) = [a for a in figures.scores_vs(rows(1), "p").axes if a.get_visible()]
+    assert len(ax.collections) == 0 and ax.get_legend_handles_labels()[1] == ["godunov"]
