@@ -15,7 +15,6 @@ the new one does not write are gone).
 
 from __future__ import annotations
 
-import io
 import json
 import math
 import re
@@ -161,16 +160,61 @@ def _scores_blocks(records: list, image: Image | None) -> list:
     return blocks + ([image] if image is not None else [])
 
 
+#: Scores relative to the amplitude: their onset tolerance reads as a percentage.
+RELATIVE = ("l1", "l2", "linf")
+
+
+def onset_sentences(records: Sequence[dict], predicted: float | None) -> list[str]:
+    """One sentence per ``onset`` record: when each method parts from the lattice.
+
+    ``"lattice and wave_propagation differ by more than 5 % (linf) after t = 41.75 +-
+    0.25 (0.77 T_s)"``: the middle of the bracket ``(t_before, t]`` and its half-width
+    (half the record interval when found on the space-time record), in units of the
+    predicted shock time when there is one; or that they stay within it up to the last
+    time searched. A record aggregated over sub-bead phases (``phases`` > 1, ``value``
+    their median onset, ``min`` and ``max`` their range) is stated at the median, with
+    the range."""
+    out = []
+    for r in records:
+        if r.get("score") != "onset":
+            continue
+        tol, base = figures.as_float(r.get("tolerance")), r.get("base", "linf")
+        by = (f"{100 * tol:.3g} % ({base})" if base in RELATIVE else f"{tol:.3g} in {base}")
+        t, before = figures.as_float(r.get("t")), figures.as_float(r.get("t_before"))
+        where = " on the space-time record" if r.get("on") == "record" else ""
+        phases = r.get("phases") or 1
+        spread = ""
+        if phases > 1 and math.isfinite(figures.as_float(r.get("value"))):
+            t = figures.as_float(r["value"])  # the median first time beyond
+            spread = (f"; over {phases} sub-bead phases t = {figures.as_float(r['min']):.4g}"
+                      f" .. {figures.as_float(r['max']):.4g}")
+        if math.isfinite(t):
+            half = (figures.as_float(r.get("t")) - before) / 2 if math.isfinite(before) else 0.0
+            mid = t - half
+            ts = figures.as_float(predicted)
+            units = f" ({mid / ts:.2f} T_s)" if math.isfinite(ts) and ts > 0 else ""
+            out.append(f"lattice and {r['method']} differ by more than {by} after "
+                       f"t = {mid:.4g} +- {half:.2g}{units}{where}{spread}.")
+        else:
+            until = figures.as_float(r.get("until"))
+            upto = f" up to t = {until:.4g}" if math.isfinite(until) else ""
+            out.append(f"lattice and {r['method']} stay within {by}{upto}{where}.")
+    return out
+
+
+def _onset_blocks(result) -> list:
+    shock = result.shock
+    lines = onset_sentences(result.scores, None if shock is None else shock.predicted)
+    return [Heading("When they part"), Items(tuple(lines))] if lines else []
+
+
 def _dict_table(title: str, d: dict, header: tuple) -> list:
     if not d:
         return []
     return [Heading(title), Table(header, tuple((k, _fmt(v)) for k, v in d.items()))]
 
 
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    return buf.getvalue()
+_png = figures.png_bytes
 
 
 # --- staging: all files complete before any is moved into place --------------------------
@@ -276,6 +320,7 @@ def write_report(result, out) -> list[Path]:
     images: dict[str, bytes] = {}
     blocks, scores_image = _result_blocks(result, images, 2, "", "[scene.toml](scene.toml)")
     blocks.insert(0, Heading(f"hertzshock report: {result.scene.name}", 1))
+    blocks += _onset_blocks(result)
     blocks += _scores_blocks(result.scores, scores_image)
     blocks += _dict_table("Timings", result.timings, ("stage", "seconds"))
     blocks += _dict_table("Versions", result.versions, ("package", "version"))
