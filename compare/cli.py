@@ -1,6 +1,6 @@
 """The ``hertzshock`` command line: thin, it parses, calls the public API, writes files.
 
-``reproduce``, ``run``, ``sweep``, ``shock-time``, ``converge``, ``work-precision``,
+``reproduce``, ``run``, ``plot``, ``sweep``, ``shock-time``, ``converge``, ``work-precision``,
 ``methods``, ``bench lattice|continuum|fv`` and ``demo``.  Bad input gives one clear line on stderr
 and exit code 2, a failed run one line and exit code 1, never a traceback.
 """
@@ -99,6 +99,17 @@ def _run(args) -> int:
                "seconds": result.timings.get("total")}
     print(json.dumps(summary, indent=2) if args.json else
           f"{scene.name}: wrote {len(paths)} files to {args.out}")
+    return 0
+
+
+def _plot(args) -> int:
+    """``hertzshock plot DIR [--out DIR2]``: redraw a run's or a sweep's report."""
+    from .load import redraw
+
+    out = _out(args.out) if args.out is not None else None
+    paths = redraw(args.folder, out)
+    print(json.dumps([str(p) for p in paths]) if args.json else
+          f"{args.folder}: redrew {len(paths)} files in {args.out or args.folder}")
     return 0
 
 
@@ -219,6 +230,13 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--dry-run", action="store_true", help="list the points, run nothing")
     w.add_argument("--json", action="store_true")
     w.set_defaults(func=_sweep)
+    g = sub.add_parser("plot", help="redraw the report and figures of a run or sweep folder "
+                                    "from its stored data (computes nothing)")
+    g.add_argument("folder", help="a folder written by `hertzshock run` or `hertzshock sweep`")
+    g.add_argument("--out", default=None,
+                   help="write the redrawn files here (default: into FOLDER itself)")
+    g.add_argument("--json", action="store_true", help="print the files written as JSON")
+    g.set_defaults(func=_plot)
     m = sub.add_parser("methods", help="list the registered methods")
     m.add_argument("--json", action="store_true")
     m.set_defaults(func=_methods)

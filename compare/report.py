@@ -28,6 +28,7 @@ import numpy as np
 from . import figures
 from ._io import plain as _plain
 from ._io import versions, write_folder
+from .citation import paper_reference
 from .document import (
     Code,
     Heading,
@@ -44,6 +45,9 @@ __all__ = ["fields_dataset", "write_report", "write_reproduce_report"]
 
 #: Columns of the per-time scores table at most (evenly chosen among the times).
 MAX_TIME_COLUMNS = 8
+#: The last lines of every report: the paper the comparison reproduces.
+FOOTER = (f"The chain, its quasi-continuum and the shock-time prediction follow "
+          f"{paper_reference()}.")
 #: Files moved into place last, in this order: their presence means a complete report.
 LAST = ("report.html", "report.md")
 # --- numbers and records ---------------------------------------------------------------
@@ -179,7 +183,8 @@ def _png(fig) -> bytes:
 def _write_all(out, blocks: list, images: dict, files: dict, title: str) -> list[Path]:
     """Write ``files`` (relative path -> str, bytes or a writer ``f(path)``), the figures
     and the two pages into ``out``, all or nothing, the pages last (:data:`LAST`; see
-    :func:`compare._io.write_folder`)."""
+    :func:`compare._io.write_folder`). The pages end with the paper's reference."""
+    blocks = [*blocks, Heading("Reference"), Text(FOOTER)]
     files = {**{f"figures/{name}": data for name, data in images.items()}, **files,
              "report.html": render_html(blocks, images, title),
              "report.md": render_markdown(blocks)}
@@ -188,49 +193,12 @@ def _write_all(out, blocks: list, images: dict, files: dict, title: str) -> list
 
 # --- the reports ------------------------------------------------------------------------
 
-def fields_dataset(result):
-    """The result's fields as one ``xarray.Dataset`` (what ``fields.nc`` holds).
+def fields_dataset(result, **how):
+    """The result's fields as one CF-style ``xarray.Dataset``, what ``fields.nc`` holds
+    (:func:`compare.netcdf.fields_dataset`; ``how``: its ``command`` and ``history``)."""
+    from .netcdf import fields_dataset as build
 
-    Lattice strain ``lattice_strain`` on (t, n) with coordinate ``X = eps n`` (and the
-    space-time record on (t_record, n)); each continuum method's strain
-    ``continuum_<method>`` on (t, x_<method>) with ``t`` the lattice time ``T / eps``
-    (its own ``t_<method>`` when its times differ). Attributes are plain str/float:
-    the resolved scene TOML, versions and shock times as JSON.
-    """
-    import xarray as xr
-
-    eps = float(result.scene.eps)
-    data, coords, t_shared = {}, {}, None
-    run = result.lattice
-    if run is not None:
-        t_shared = np.asarray(run.t, dtype=float)
-        coords.update(t=t_shared, n=np.asarray(run.n), X=("n", eps * np.asarray(run.n)))
-        data["lattice_strain"] = (("t", "n"), np.asarray(run.strain),
-                                  {"long_name": "lattice contact strain y_n"})
-        if run.record_t is not None:
-            coords["t_record"] = np.asarray(run.record_t, dtype=float)
-            data["lattice_record_strain"] = (("t_record", "n"), np.asarray(run.record_strain))
-    for method, field in result.continuum.items():
-        t = np.asarray(field.t, dtype=float) / eps
-        if t_shared is None:
-            t_shared = t
-            coords["t"] = t
-        tdim = "t" if t.shape == t_shared.shape and np.allclose(t, t_shared) else f"t_{method}"
-        coords.setdefault(tdim, t)
-        coords[f"x_{method}"] = np.asarray(field.x, dtype=float)
-        data[f"continuum_{method}"] = ((tdim, f"x_{method}"), np.asarray(field.strain),
-                                       {"long_name": f"continuum strain Y ({method})",
-                                        "meta": json.dumps(_plain(field.meta))})
-    if "t" in coords:
-        coords["T"] = ("t", eps * np.asarray(coords["t"]))
-    shock = result.shock
-    predicted = shock.predicted if shock is not None and shock.predicted is not None else None
-    attrs = {"title": f"hertzshock fields: {result.scene.name}",
-             "scene_name": str(result.scene.name), "scene": result.scene.to_toml(),
-             "eps": eps, "p": float(result.scene.p), "delta0": float(result.scene.delta0),
-             "predicted_shock_time": math.nan if predicted is None else float(predicted),
-             "shock": json.dumps(_plain(shock)), "versions": json.dumps(_plain(result.versions))}
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+    return build(result, **how)
 
 
 def _result_blocks(result, images: dict, level: int, prefix: str,
@@ -253,7 +221,7 @@ def _result_blocks(result, images: dict, level: int, prefix: str,
     return blocks, shots.get("scores")
 
 
-def write_report(result, out) -> list[Path]:
+def write_report(result, out, *, history: str | None = None) -> list[Path]:
     """Write the report of one scene's result into the folder ``out``.
 
     Files: ``report.md``, ``report.html`` (self-contained), ``scores.json``,
@@ -266,6 +234,8 @@ def write_report(result, out) -> list[Path]:
     result : SceneResult
     out : str or os.PathLike
         Folder, created if missing.
+    history : str, optional
+        Earlier ``history`` of ``fields.nc`` to keep (a redrawn folder appends to it).
 
     Returns
     -------
@@ -285,7 +255,8 @@ def write_report(result, out) -> list[Path]:
               "shock": result.shock, "scores": result.scores}
     files = {"scene.toml": result.scene.to_toml(),
              "scores.json": json.dumps(_plain(scores), indent=2, allow_nan=False) + "\n",
-             "fields.nc": lambda path: fields_dataset(result).to_netcdf(path)}
+             "fields.nc": lambda path: fields_dataset(
+                 result, **({"history": history} if history else {})).to_netcdf(path)}
     return _write_all(out, blocks, images, files, f"hertzshock report: {result.scene.name}")
 
 

@@ -9,7 +9,6 @@ the comparison code treats both alike. It carries its provenance (``meta``) and 
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import asdict, dataclass, field
 
@@ -115,17 +114,58 @@ class ContinuumField:
         """``sum(strain) dx`` at each time, shape (n_t,) (exact for cell averages)."""
         return self.strain.sum(axis=1) * self.dx
 
+    def __repr__(self) -> str:
+        s = self.stats
+        span = f"T <= {float(self.t[-1]):.4g}" if self.t.size else "no times"
+        cfl = "" if s.max_cfl is None else f", max CFL {s.max_cfl:.3g}"
+        return (f"<ContinuumField {self.meta.get('method', '?')}: {self.t.size} times x "
+                f"{self.x.size} cells, {span}, {s.steps} steps{cfl}, "
+                f"{s.wall_seconds:.3g} s>")
+
+    def _repr_html_(self) -> str:
+        import html
+
+        s, grid = self.stats, self.meta.get("grid", {})
+        times = ", ".join(f"{float(x):.4g}" for x in self.t[:6]) + (
+            ", ..." if self.t.size > 6 else "")
+        rows = (("method", self.meta.get("method", "?")),
+                ("options", self.meta.get("options", {})),
+                ("times T", f"{self.t.size} ({times})"),
+                ("cells", f"{self.x.size} on [{grid.get('x_min', '?')}, "
+                          f"{grid.get('x_max', '?')}], {self.meta.get('values', '?')}"),
+                ("cost", f"{s.steps} steps, max CFL {s.max_cfl}, {s.wall_seconds:.3g} s"))
+        body = "".join(f"<tr><th style='text-align:left'>{html.escape(str(k))}</th>"
+                       f"<td style='text-align:left'>{html.escape(str(v))}</td></tr>"
+                       for k, v in rows)
+        return f"<table><caption>ContinuumField</caption>{body}</table>"
+
     def to_xarray(self):
-        """An ``xarray.Dataset`` with ``strain`` on dims (t, x); meta and stats as JSON attrs."""
+        """An ``xarray.Dataset`` with ``strain`` on dims (t, x).
+
+        Every variable has ``units`` (``"1"``: nondimensional) and ``long_name``; the
+        provenance and cost are typed attributes: ``method``, ``values``, ``profile``,
+        ``options_*``, ``flux_*``, ``grid_*`` and ``stats_*`` (booleans as 0/1, None
+        left out).
+        """
         import xarray as xr
 
         data = {"strain": (("t", "x"), np.array(self.strain),
-                           {"long_name": "strain Y", "values": self.meta.get("values", "")})}
+                           {"units": "1", "long_name": "strain Y",
+                            "values": self.meta.get("values", "")})}
         if self.velocity is not None:
             data["velocity"] = (("t", "x"), np.array(self.velocity),
-                                {"long_name": "W = -(bead velocity)"})
-        attrs = {"source": "continuum", "method": self.meta.get("method", ""),
-                 "meta": json.dumps(self.meta, default=str),
-                 "stats": json.dumps(asdict(self.stats))}
-        return xr.Dataset(data, coords={"t": np.array(self.t), "x": np.array(self.x)},
-                          attrs=attrs)
+                                {"units": "1", "long_name": "W = -(bead velocity)"})
+        attrs = {"source": "continuum"}
+        attrs.update({k: str(self.meta[k]) for k in ("method", "values", "profile")
+                      if k in self.meta})
+        groups = {g: self.meta.get(g) or {} for g in ("options", "flux", "grid")}
+        groups["stats"] = asdict(self.stats)
+        for group, values in groups.items():
+            for key, v in values.items():
+                if v is not None:
+                    attrs[f"{group}_{key}"] = np.int8(v) if isinstance(v, bool) else (
+                        v if isinstance(v, int | float | str) else str(v))
+        coords = {"t": ("t", np.array(self.t), {"units": "1", "long_name": "continuum time T"}),
+                  "x": ("x", np.array(self.x),
+                        {"units": "1", "long_name": "continuum position X (cell centres)"})}
+        return xr.Dataset(data, coords=coords, attrs=attrs)

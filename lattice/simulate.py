@@ -8,7 +8,6 @@ early (a shock detector, for instance); a run that meets a non-finite value rais
 
 from __future__ import annotations
 
-import json
 import math
 import time as _time
 from dataclasses import asdict, dataclass, field
@@ -69,7 +68,10 @@ class LatticeRun:
         The decimated space-time record, shapes (n_r,) and (n_r, n_contacts).
     stats : RunStats
     meta : dict
-        Everything needed to rerun: chain, state kind, integrator and its options.
+        Everything needed to rerun: chain, state kind, integrator and its options, and
+        ``initial_state``: the boundary data (``kind``, ``walls``, ``piston_velocity``,
+        ``winding``) and the initial data as arrays (``strain``, ``displacement``,
+        ``velocity``).
     """
 
     t: np.ndarray
@@ -82,22 +84,107 @@ class LatticeRun:
     record_t: np.ndarray | None = field(default=None, repr=False)
     record_strain: np.ndarray | None = field(default=None, repr=False)
 
+    def __repr__(self) -> str:
+        s = self.stats
+        dt = "adaptive" if s.dt is None else f"dt={float(s.dt):.3g}"
+        end = f"{float(self.t[-1]):.4g}" if self.t.size else "-"
+        return (f"<LatticeRun {self.t.size} snapshots x {self.n.size} contacts, "
+                f"t <= {end}, {s.integrator} {dt}, {s.steps} steps, "
+                f"{s.wall_seconds:.3g} s>")
+
+    def _repr_html_(self) -> str:
+        s, law = self.stats, self.meta.get("chain", {})
+        rows = [("snapshots", f"{self.t.size} (t = {_times(self.t)})"),
+                ("contacts", self.n.size),
+                ("chain", f"{law.get('law', '?')} {law.get('law_params', '')}, "
+                          f"{law.get('boundary', '?')} ends"),
+                ("integrator", f"{s.integrator}, dt = {s.dt}"),
+                ("cost", f"{s.steps} steps, {s.force_evaluations} force evaluations, "
+                         f"{s.wall_seconds:.3g} s"),
+                ("space-time record", "none" if self.record_t is None
+                 else f"{self.record_t.size} times")]
+        return _html_table("LatticeRun", rows)
+
     def to_xarray(self):
-        """An ``xarray.Dataset`` with dims (t, n) (and (t_record, n) for the record)."""
+        """An ``xarray.Dataset`` with dims (t, n) (and (t_record, n) for the record).
+
+        Every variable has ``units`` (``"1"``: nondimensional chain units) and
+        ``long_name``; the initial state is data (``initial_strain``,
+        ``initial_displacement``, ``initial_velocity``); the cost (``stats_*``) and the
+        provenance (``chain_*``, ``integrator_*``, ...) are typed attributes.
+        """
         import xarray as xr
 
+        def nd(what):
+            return {"units": "1", "long_name": what}
+
         data = {
-            "strain": (("t", "n"), self.strain, {"long_name": "contact strain y_n"}),
-            "velocity": (("t", "bead"), self.velocity),
-            "energy": (("t",), self.energy),
+            "strain": (("t", "n"), self.strain, nd("contact strain y_n (positive in "
+                                                    "compression)")),
+            "velocity": (("t", "bead"), self.velocity, nd("bead velocity")),
+            "energy": (("t",), self.energy, nd("total energy")),
         }
-        coords = {"t": self.t, "n": self.n, "bead": np.arange(self.velocity.shape[1])}
+        coords = {"t": ("t", self.t, nd("lattice time t")),
+                  "n": ("n", self.n, nd("contact index n")),
+                  "bead": ("bead", np.arange(self.velocity.shape[1]), nd("bead index"))}
         if self.record_t is not None:
-            data["record_strain"] = (("t_record", "n"), self.record_strain)
-            coords["t_record"] = self.record_t
-        attrs = {"source": "lattice", "meta": json.dumps(self.meta, default=str),
-                 "stats": json.dumps(asdict(self.stats))}
+            data["record_strain"] = (("t_record", "n"), self.record_strain,
+                                     nd("contact strain y_n on the space-time record"))
+            coords["t_record"] = ("t_record", self.record_t, nd("lattice time t of the record"))
+        meta = dict(self.meta)
+        initial = meta.pop("initial_state", None) or {}
+        for key, dim in (("strain", "n"), ("displacement", "bead"), ("velocity", "bead")):
+            if isinstance(initial, dict) and initial.get(key) is not None:
+                data[f"initial_{key}"] = ((dim,), np.asarray(initial[key]),
+                                          nd(f"initial {key} at t = 0"))
+        attrs = {"source": "lattice", **_typed_attrs("stats", asdict(self.stats))}
+        for key, value in meta.items():
+            attrs.update(_typed_attrs(key, value))
+        if isinstance(initial, dict):
+            attrs.update(_typed_attrs("initial_state", {
+                k: v for k, v in initial.items()
+                if k not in ("strain", "displacement", "velocity")}))
         return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _times(t: np.ndarray) -> str:
+    shown = ", ".join(f"{float(x):.4g}" for x in t[:6])
+    return shown + (", ..." if t.size > 6 else "")
+
+
+def _html_table(title: str, rows) -> str:
+    """A small two-column HTML table (the Jupyter view)."""
+    import html
+
+    body = "".join(f"<tr><th style='text-align:left'>{html.escape(str(k))}</th>"
+                   f"<td style='text-align:left'>{html.escape(str(v))}</td></tr>"
+                   for k, v in rows)
+    return f"<table><caption>{html.escape(title)}</caption>{body}</table>"
+
+
+def _typed_attrs(prefix: str, value) -> dict:
+    """NetCDF-ready attributes ``prefix`` (or ``prefix_key`` for each key of a dict, one
+    level deep): numbers and strings as themselves, booleans as 0/1, numeric sequences
+    as arrays, None left out, anything else as its ``str``."""
+    if isinstance(value, dict):
+        out = {}
+        for key, v in value.items():
+            out.update(_typed_attrs(f"{prefix}_{key}", v) if not isinstance(v, dict)
+                       else {f"{prefix}_{key}_{k}": _attr(x) for k, x in v.items()
+                             if x is not None})
+        return out
+    return {} if value is None else {prefix: _attr(value)}
+
+
+def _attr(v):
+    if isinstance(v, bool | np.bool_):
+        return np.int8(v)
+    if isinstance(v, int | float | np.number | str):
+        return v
+    if isinstance(v, list | tuple | np.ndarray) and len(v) and all(
+            isinstance(x, int | float | np.number) and not isinstance(x, bool) for x in v):
+        return np.asarray(v, dtype=float)
+    return str(v)
 
 
 class _System:
@@ -331,6 +418,10 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     landings = np.array(sorted(landings))
 
     sys = _System(chain, state)
+    initial = {"kind": state.kind, "walls": list(state.walls),
+               "piston_velocity": state.piston_velocity, "winding": state.winding,
+               "strain": sys.strain(0.0), "displacement": state.u.copy(),
+               "velocity": state.v.copy()}
     if isinstance(integ, Composition):  # compile (or load) the kernels off the clock
         integ.steps(sys, 0.0, 0.0, 0)
     snap_set = set(times.tolist())
@@ -382,7 +473,7 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
         "integrator": integ.describe() | {"dt": step},
         "requested_times": times.tolist(),
         "record": record,
-        "initial_state": state,
+        "initial_state": initial,
     }
     n_rec = len(rec_t)
     return LatticeRun(

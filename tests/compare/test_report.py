@@ -173,8 +173,10 @@ def test_report_netcdf_dims_and_attrs(written):
             assert ds[f"continuum_{m}"].dims == ("t", f"x_{m}")
             assert ds.sizes[f"x_{m}"] == 680
         np.testing.assert_allclose(ds["t"], TIMES)
-        assert ds.attrs["scene"].startswith('name = "pulse_p1.5"')
-        assert json.loads(ds.attrs["versions"])["python"] == "3.11"
+        assert ds.attrs["scene_toml"].startswith('name = "pulse_p1.5"')
+        versions = dict(zip(ds["versions_package"].values, ds["versions_version"].values,
+                            strict=True))
+        assert versions["python"] == "3.11"
         assert ds.attrs["predicted_shock_time"] == pytest.approx(101.45)
 
 

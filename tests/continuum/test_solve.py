@@ -1,6 +1,5 @@
 """solve() and SOLVERS: one entry for every method, exact averages, the result object."""
 
-import json
 import math
 
 import numpy as np
@@ -166,15 +165,18 @@ def test_solve_exact_methods_sample_cell_centres_on_request(method):
         solve(FLUX, PROFILE, GRID, [t], method=method, theta=1.5)
 
 
-def test_field_to_xarray_has_dims_t_x_and_json_provenance():
+def test_field_to_xarray_has_dims_t_x_units_and_typed_provenance():
     field = solve(FLUX, PROFILE, GRID, [0.0, 5.0, 10.0], method="muscl", limiter="mc")
     ds = field.to_xarray()
     assert ds["strain"].dims == ("t", "x")
     np.testing.assert_array_equal(ds["t"].values, field.t)
     np.testing.assert_array_equal(ds["x"].values, GRID.centers)
-    assert json.loads(ds.attrs["meta"])["options"]["limiter"] == "mc"
-    stats = json.loads(ds.attrs["stats"])
-    assert stats["steps"] == field.stats.steps > 0 and stats["cells"] == GRID.cells
+    for name in (*ds.data_vars, *ds.coords):
+        assert ds[name].attrs["units"] == "1" and ds[name].attrs["long_name"]
+    assert ds.attrs["options_limiter"] == "mc" and ds.attrs["method"] == "muscl"
+    assert ds.attrs["flux_p"] == FLUX.p and ds.attrs["grid_cells"] == GRID.cells
+    assert ds.attrs["stats_steps"] == field.stats.steps > 0
+    assert ds.attrs["stats_cells"] == GRID.cells
     assert 0 < field.stats.max_cfl <= 0.45 * (1 + 1e-12)
     assert field.stats.rhs_evaluations == 2 * field.stats.steps
     assert field.stats.cell_updates_per_second > 0

@@ -62,6 +62,12 @@ def test_run_to_xarray_dims(sech_pulse):
     np.testing.assert_array_equal(ds["n"], chain.contacts)
     np.testing.assert_array_equal(ds["strain"], run.strain)
     assert ds.attrs["source"] == "lattice"
+    for name in (*ds.data_vars, *ds.coords):
+        assert ds[name].attrs["units"] == "1" and ds[name].attrs["long_name"]
+    assert ds.attrs["integrator_name"] == "verlet" and ds.attrs["integrator_dt"] == 0.1
+    assert ds.attrs["stats_steps"] == run.stats.steps and ds.attrs["chain_law"] == "hertz"
+    np.testing.assert_array_equal(ds["initial_strain"], run.strain[0])  # t = 0 is a snapshot
+    np.testing.assert_array_equal(ds["initial_velocity"], run.velocity[0])
 
 
 def test_run_meta_and_stats_describe_the_run(sech_pulse):
@@ -71,6 +77,9 @@ def test_run_meta_and_stats_describe_the_run(sech_pulse):
     assert run.meta["chain"]["boundary"] == "periodic"
     assert run.meta["state"] == "strain"
     assert run.meta["requested_times"] == [0.0, 5.0, 10.0]
+    initial = run.meta["initial_state"]  # the data, not a repr of the State
+    assert initial["kind"] == "strain" and initial["strain"].shape == run.n.shape
+    np.testing.assert_array_equal(initial["strain"], run.strain[0])
     assert run.stats.integrator == "yoshida4"
     assert run.stats.dt == 0.1
     assert not run.stats.stopped_early and run.stats.stop_time is None
