@@ -12,6 +12,7 @@ import contextlib
 import importlib
 import json
 import os
+import shlex
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -104,7 +105,7 @@ def _run(args) -> int:
 
 def _plot(args) -> int:
     """``hertzshock plot DIR [--out DIR2]``: redraw a run's or a sweep's report."""
-    from .load import redraw
+    from .loading import redraw
 
     out = _out(args.out) if args.out is not None else None
     paths = redraw(args.folder, out)
@@ -249,12 +250,22 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from .netcdf import COMMAND
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    token = COMMAND.set(shlex.join(["hertzshock", *argv]))  # the `history` of fields.nc
+    try:
+        return _main(argv)
+    finally:
+        COMMAND.reset(token)
+
+
+def _main(argv: list[str]) -> int:
     from continuum.errors import ContinuumError
     from lattice.errors import LatticeError
 
     from .sweeps import SweepFailed
 
-    argv = list(sys.argv[1:] if argv is None else argv)
     ap = parser()
     command, rest = (argv[0], argv[1:]) if argv else ("", [])  # none: argparse says so
     try:

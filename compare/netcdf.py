@@ -40,6 +40,7 @@ bytes (``int8``), ``None`` as ``<name>__none = 1`` and anything else as
 
 from __future__ import annotations
 
+import contextvars
 import datetime as _dt
 import json
 import math
@@ -51,7 +52,11 @@ import numpy as np
 
 from .citation import paper_reference, source
 
-__all__ = ["CONVENTIONS", "fields_dataset", "result_parts"]
+__all__ = ["COMMAND", "CONVENTIONS", "fields_dataset", "result_parts"]
+
+#: The command line being served, for ``history`` (set by the ``hertzshock`` entry point;
+#: unset, ``sys.argv`` is used).
+COMMAND: contextvars.ContextVar[str | None] = contextvars.ContextVar("command", default=None)
 
 #: The CF version the attributes follow.
 CONVENTIONS = "CF-1.10"
@@ -366,7 +371,7 @@ def fields_dataset(result, *, command: str | None = None, history: str | None = 
     ----------
     result : SceneResult
     command : str, optional
-        The command line for ``history`` (default: this process's ``sys.argv``).
+        The command line for ``history`` (default: :data:`COMMAND`, else ``sys.argv``).
     history : str, optional
         Earlier ``history`` lines to keep (a re-plotted folder appends its command).
 
@@ -387,7 +392,8 @@ def fields_dataset(result, *, command: str | None = None, history: str | None = 
     if "t" in coords:
         coords["T"] = ("t", eps * coords["t"][1], _nd("continuum time T = eps t"))
     now = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-    line = f"{now}: {command if command is not None else shlex.join(sys.argv)}"
+    command = command if command is not None else COMMAND.get() or shlex.join(sys.argv)
+    line = f"{now}: {command}"
     attrs = {"Conventions": CONVENTIONS, "title": f"hertzshock fields: {scene.name}",
              "institution": "hertzshock developers", "source": source(),
              "history": line if not history else f"{history}\n{line}",
@@ -401,6 +407,8 @@ def fields_dataset(result, *, command: str | None = None, history: str | None = 
         value = getattr(plan, key, None)
         if _is_number(value):
             attrs[f"plan_{key}"] = np.float64(value) if key != "sites" else np.int32(value)
+    if result.continuum:  # the file's variable order is the backend's, not this one
+        attrs["continuum_methods"] = " ".join(result.continuum)
     if scored:
         attrs["scored_methods"] = " ".join(scored)
     _shock_vars(result.shock, data, coords, attrs)
@@ -444,11 +452,9 @@ def _continuum_from(ds, eps: float) -> dict:
     from continuum.field import ContinuumField, FieldStats
 
     fields = {}
-    for var in ds.data_vars:
-        if not var.startswith("continuum_") or var.endswith("_velocity"):
-            continue
+    for method in ds.attrs.get("continuum_methods", "").split():
+        var = f"continuum_{method}"
         da = ds[var]
-        method = var[len("continuum_"):]
         attrs = dict(da.attrs)
         stats = unflatten(attrs, "stats")
         velocity = ds.get(f"{var}_velocity")
