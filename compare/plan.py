@@ -83,6 +83,22 @@ class Plan:
         out += ["lattice"] if self.lattice else []
         return out + list(self.continuum)
 
+    def __repr__(self) -> str:
+        runs = []
+        if self.prediction:
+            runs.append("prediction")
+        if self.lattice:
+            runs.append(f"lattice ({self.sites} beads, t <= {self.lattice_end:.4g})")
+        runs += list(self.continuum)
+        scores = f"; scores {', '.join(self.scores)}" if self.scores else ""
+        return f"<Plan {self.scene.name}: {', '.join(runs) or 'nothing to run'}{scores}>"
+
+    def _repr_html_(self) -> str:
+        from ._repr import table
+
+        return table(f"Plan {self.scene.name}", [(i + 1, line)
+                                                 for i, line in enumerate(self.describe())])
+
     def describe(self) -> list[str]:
         """One line per planned run."""
         s = self.scene

@@ -79,6 +79,40 @@ class SceneResult:
     timings: dict = field(default_factory=dict)
     versions: dict = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        parts = []
+        if self.lattice is not None:
+            parts.append(f"lattice {self.lattice.t.size} snapshots x "
+                         f"{self.lattice.n.size} contacts")
+        if self.continuum:
+            parts.append("continuum " + ", ".join(self.continuum))
+        if self.scores:
+            parts.append(f"{len(self.scores)} score records")
+        if self.shock is not None and self.shock.predicted is not None:
+            parts.append(f"t_s predicted {self.shock.predicted:.4g}")
+        total = self.timings.get("total")
+        cost = "" if total is None else f", {total:.3g} s"
+        return f"<SceneResult {self.scene.name}: {'; '.join(parts) or 'nothing run'}{cost}>"
+
+    def _repr_html_(self) -> str:
+        from ._repr import cell, latest_scores, table
+
+        s = self.scene
+        rows = [("scene", f"{s.name} (p = {s.p:g}, delta0 = {s.delta0:g}, eps = {s.eps:g})"),
+                ("lattice", repr(self.lattice) if self.lattice is not None else "not run"),
+                ("continuum", ", ".join(self.continuum) or "none")]
+        if self.shock is not None:
+            rows.append(("shock time", f"predicted {cell(self.shock.predicted)}; " + ", ".join(
+                f"{k} {cell(v)}" for k, v in self.shock.numerical.items())))
+        rows.append(("seconds", cell(self.timings.get("total"))))
+        out = table(f"SceneResult {s.name}", rows)
+        latest = latest_scores(self.scores)
+        if latest:
+            out += table("headline scores (latest time)", [
+                (score, method, cell(r.get("t")), cell(r.get("value")))
+                for (score, method), r in latest.items()], ("score", "method", "t", "value"))
+        return out
+
     def write(self, out):
         """Write ``report.md``, ``report.html``, ``scores.json``, ``fields.nc``,
         ``figures/*.png`` and ``scene.toml`` into the folder ``out``; returns the paths."""

@@ -82,6 +82,24 @@ class SweepResult:
     seconds: float = 0.0
     paths: list = field(default_factory=list)
 
+    def __repr__(self) -> str:
+        return (f"<SweepResult {self.sweep.name}: {self.stored} of {self.unique} points stored "
+                f"({self.computed} computed, {self.reused} reused, {self.failed} failed), "
+                f"{self.executor or 'no executor'}, {self.seconds:.3g} s>")
+
+    def _repr_html_(self) -> str:
+        from .._repr import table
+
+        rows = self.rows
+        keys = [k for k in (rows[0] if rows else {}) if k not in ("key", "error")]
+        status = table(f"SweepResult {self.sweep.name}", [
+            ("axes", ", ".join(f"{a} ({len(v)})" for a, v in self.sweep.axes.items())),
+            ("points", f"{self.stored} of {self.unique} stored"),
+            ("this run", f"{self.computed} computed, {self.reused} reused, {self.failed} "
+                         f"failed, {self.seconds:.3g} s on {self.executor or '-'}")])
+        return status + (table("points", [[r.get(k) for k in keys] for r in rows], keys)
+                         if rows else "")
+
     @property
     def points(self):
         return self.sweep.points()
