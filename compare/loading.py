@@ -44,10 +44,11 @@ def _load_scene(folder: Path):
     from .scene import Scene, SceneError
 
     try:
-        with xr.open_dataset(folder / "fields.nc") as opened:
+        with xr.open_dataset(folder / "fields.nc", engine="scipy") as opened:
             ds = opened.load()
-    except (OSError, ValueError) as exc:
-        raise LoadError(f"{folder / 'fields.nc'}: cannot be read as NetCDF ({exc})") from None
+    except (OSError, ValueError, TypeError) as exc:  # scipy: TypeError for a non-NetCDF file
+        why = str(exc).splitlines()[0]
+        raise LoadError(f"{folder / 'fields.nc'}: cannot be read as NetCDF ({why})") from None
     if "scene_toml" not in ds.attrs:
         raise LoadError(f"{folder / 'fields.nc'}: no `scene_toml` attribute: not written by "
                         "this version of hertzshock (run the scene again)")
@@ -143,7 +144,7 @@ def redraw(folder, out=None) -> list[Path]:
 
     from .report import write_report
 
-    with xr.open_dataset(Path(folder) / "fields.nc") as ds:
+    with xr.open_dataset(Path(folder) / "fields.nc", engine="scipy") as ds:
         history = str(ds.attrs.get("history", ""))
     return write_report(result, target, history=history)
 

@@ -1,4 +1,4 @@
-r"""``fields.nc``: a scene's result as one CF-1.10-style NetCDF file, and back.
+r"""``fields.nc``: a scene's result as one CF-1.8 NetCDF file, and back.
 
 :func:`fields_dataset` builds the ``xarray.Dataset`` that ``hertzshock run`` writes as
 ``fields.nc``; :func:`result_parts` reads one back into the parts of a
@@ -8,15 +8,17 @@ everything the report shows, so ``hertzshock plot DIR`` redraws it without compu
 Layout (every variable and coordinate has ``units`` and ``long_name``; all quantities
 are nondimensional, ``units = "1"``, the scaling in ``long_name`` / ``comment``):
 
-* coordinates ``t`` (lattice time of the snapshots), ``T = eps t``, ``n`` (contact
-  index), ``X = eps n``, ``bead``, ``t_record`` (the space-time record);
+* coordinates ``t`` (lattice time of the snapshots), ``continuum_time`` (``T = eps
+  t``), ``n`` (contact index, ``axis = "X"``), ``X = eps n``, ``bead``, ``t_record``
+  (the space-time record);
 * the lattice: ``lattice_strain(t, n)``, ``lattice_velocity(t, bead)``,
   ``lattice_energy(t)``, ``lattice_record_strain(t_record, n)`` and the initial state as
   data, ``lattice_initial_strain(n)``, ``lattice_initial_displacement(bead)``,
   ``lattice_initial_velocity(bead)``; the integrator, ``dt``, steps and the chain are
   attributes of ``lattice_strain`` (and ``integrator``/``dt`` of the record too);
 * each continuum method on its own cells: ``continuum_<method>(t, x_<method>)`` (its own
-  ``t_<method>`` when its times differ), its options, flux, grid and cost as attributes;
+  ``t_<method>`` when its times differ; its exact ``T`` in ``continuum_time_<method>``),
+  its options, flux, grid and cost as attributes;
 * the aligned view, every method on the lattice's points ``X = eps n`` at the lattice
   times: ``continuum(method, t, n)``, ``residual(method, t, n) = lattice - continuum``
   (NaN where a method has no snapshot) and ``amplitude(method)``: one method's residual
@@ -59,7 +61,7 @@ __all__ = ["COMMAND", "CONVENTIONS", "fields_dataset", "result_parts"]
 COMMAND: contextvars.ContextVar[str | None] = contextvars.ContextVar("command", default=None)
 
 #: The CF version the attributes follow.
-CONVENTIONS = "CF-1.10"
+CONVENTIONS = "CF-1.8"
 #: Separator of nested keys in flattened attribute names.
 SEP = "__"
 _INT32 = 2**31 - 1
@@ -142,14 +144,17 @@ _MISSING = object()
 
 
 def table_variables(name: str, records: list, long_name: str) -> dict:
-    """Variables ``<name>_<column>`` over the dimension ``<name>``, one per key of the
-    ``records`` (dicts). Numeric columns are float64 with the cells that were ints,
-    booleans, None or missing listed in the attributes ``int_at``, ``bool_at``,
-    ``none_at``, ``missing_at``; string columns likewise (None and missing as "");
-    any other column holds each cell as JSON (``encoding = "json"``)."""
+    """Variables ``<name>_<key>`` over the dimension ``<name>``, one per key of the
+    ``records`` (dicts), the key also in the attribute ``column`` (a name that would
+    differ from another only in case gets the column's index appended). Numeric columns
+    are float64 with the cells that were ints, booleans, None or missing listed in the
+    attributes ``int_at``, ``bool_at``, ``none_at``, ``missing_at``; string columns
+    likewise (None and missing as ""); any other column holds each cell as JSON
+    (``encoding = "json"``)."""
     columns = list(dict.fromkeys(k for r in records for k in r))
     out = {}
-    for key in columns:
+    taken: set[str] = set()
+    for i, key in enumerate(columns):
         cells = [r.get(key, _MISSING) for r in records]
         where = {kind: [i for i, c in enumerate(cells) if test(c)] for kind, test in (
             ("missing_at", lambda c: c is _MISSING), ("none_at", lambda c: c is None),
@@ -157,7 +162,7 @@ def table_variables(name: str, records: list, long_name: str) -> dict:
             ("int_at", lambda c: isinstance(c, int | np.integer)
              and not isinstance(c, bool | np.bool_)))}
         present = [c for c in cells if c is not _MISSING and c is not None]
-        attrs = {"long_name": f"{long_name}: {key}", "units": _NONDIM}
+        attrs = {"long_name": f"{long_name}: {key}", "units": _NONDIM, "column": str(key)}
         if all(_is_number(c) or isinstance(c, bool | np.bool_) for c in present):
             data = np.array([np.nan if c is _MISSING or c is None else float(c)
                              for c in cells], dtype=np.float64)
@@ -173,7 +178,11 @@ def table_variables(name: str, records: list, long_name: str) -> dict:
             attrs["encoding"] = "json"
             del attrs["units"]
         attrs.update({k: np.asarray(v, dtype=np.int32) for k, v in where.items() if v})
-        out[f"{name}_{key}"] = ((name,), data, attrs)
+        var = f"{name}_{key}"
+        if var.lower() in taken:  # CF: names must differ by more than case (t and T)
+            var = f"{name}_{key}_{i}"
+        taken.add(var.lower())
+        out[var] = ((name,), data, attrs)
     return out
 
 
@@ -187,7 +196,8 @@ def read_table(ds, name: str) -> list[dict]:
     for var in ds.data_vars:
         if not var.startswith(head) or ds[var].dims != (name,):
             continue
-        key, da = var[len(head):], ds[var]
+        da = ds[var]
+        key = str(da.attrs.get("column", var[len(head):]))
         at = {k: set(np.atleast_1d(da.attrs.get(k, [])).tolist())
               for k in ("missing_at", "none_at", "bool_at", "int_at")}
         values = da.values
@@ -243,7 +253,7 @@ def _lattice_vars(run, eps: float, data: dict, coords: dict) -> None:
     t = np.asarray(run.t, dtype=float)
     n = np.asarray(run.n)
     coords.update(
-        t=("t", t, _nd("lattice time t of the snapshots (nondimensional)", axis="T")),
+        t=("t", t, _nd("lattice time t of the snapshots (nondimensional)")),
         n=("n", n, _nd("contact index n (contact n joins beads n-1 and n)", axis="X")),
         X=("n", eps * n.astype(float), _nd("continuum position X = eps n")),
         bead=("bead", np.arange(np.shape(run.velocity)[1]), _nd("bead index")))
@@ -283,8 +293,7 @@ def _continuum_vars(result, eps: float, data: dict, coords: dict) -> None:
         t = np.asarray(field.t, dtype=float) / eps
         if t_shared is None:
             t_shared = t
-            coords["t"] = ("t", t, _nd("lattice time t of the snapshots (nondimensional)",
-                                       axis="T"))
+            coords["t"] = ("t", t, _nd("lattice time t of the snapshots (nondimensional)"))
         same = t.shape == t_shared.shape and np.allclose(t, t_shared)
         tdim = "t" if same else f"t_{method}"
         if tdim not in coords:
@@ -292,7 +301,7 @@ def _continuum_vars(result, eps: float, data: dict, coords: dict) -> None:
                                          "snapshots"))
         coords[f"x_{method}"] = (f"x_{method}", np.asarray(field.x, dtype=float),
                                  _nd(f"continuum position X of the {method} cell centres"))
-        coords[f"T_{method}"] = (tdim, np.asarray(field.t, dtype=float),
+        coords[f"continuum_time_{method}"] = (tdim, np.asarray(field.t, dtype=float),
                                  _nd(f"continuum time T of the {method} snapshots"))
         attrs = _nd(f"continuum strain Y(X, T = eps t) ({method}, "
                     f"{field.meta.get('values', 'averages')})",
@@ -390,7 +399,7 @@ def fields_dataset(result, *, command: str | None = None, history: str | None = 
     _continuum_vars(result, eps, data, coords)
     scored = _aligned_vars(result, eps, data, coords)
     if "t" in coords:
-        coords["T"] = ("t", eps * coords["t"][1], _nd("continuum time T = eps t"))
+        coords["continuum_time"] = ("t", eps * coords["t"][1], _nd("continuum time T = eps t"))
     now = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     command = command if command is not None else COMMAND.get() or shlex.join(sys.argv)
     line = f"{now}: {command}"
@@ -459,7 +468,7 @@ def _continuum_from(ds, eps: float) -> dict:
         stats = unflatten(attrs, "stats")
         velocity = ds.get(f"{var}_velocity")
         fields[method] = ContinuumField(
-            t=ds[f"T_{method}"].values, x=ds[da.dims[1]].values, strain=da.values,
+            t=ds[f"continuum_time_{method}"].values, x=ds[da.dims[1]].values, strain=da.values,
             stats=FieldStats(**stats), meta=unflatten(attrs, "meta"),
             velocity=None if velocity is None else velocity.values)
     return fields

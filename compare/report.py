@@ -256,7 +256,8 @@ def write_report(result, out, *, history: str | None = None) -> list[Path]:
     files = {"scene.toml": result.scene.to_toml(),
              "scores.json": json.dumps(_plain(scores), indent=2, allow_nan=False) + "\n",
              "fields.nc": lambda path: fields_dataset(
-                 result, **({"history": history} if history else {})).to_netcdf(path)}
+                 result, **({"history": history} if history else {})).to_netcdf(
+                 path, engine="scipy")}
     return _write_all(out, blocks, images, files, f"hertzshock report: {result.scene.name}")
 
 

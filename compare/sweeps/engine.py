@@ -161,7 +161,7 @@ class SweepResult:
         rows, srows = self.rows, self.score_rows
         manifest = self.manifest()
         files = {"summary.csv": to_csv(rows),
-                 "summary.nc": lambda path: self.to_xarray().to_netcdf(path),
+                 "summary.nc": lambda path: self.to_xarray().to_netcdf(path, engine="scipy"),
                  "sweep.toml": self.sweep.to_toml(),
                  "sweep.json": json.dumps(manifest, indent=2, default=str) + "\n"}
         if srows:

@@ -1,7 +1,11 @@
 """fields.nc: CF-style attributes everywhere, the aligned view, and an exact round trip."""
 
 import math
+import os
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 import cf_xarray  # noqa: F401  (registers the ``.cf`` accessor)
 import numpy as np
@@ -39,12 +43,44 @@ def result():
     return run(Scene.from_toml(SCENE, source="test:nc_pulse"))
 
 
+#: The CF checker lives in its own folder beside the environment (``make setup`` puts it
+#: there): its netCDF4 would otherwise change xarray's default NetCDF engine.
+CFCHECKER = Path(os.environ.get("HERTZSHOCK_CFCHECKER", Path(sys.prefix) / "cfchecker"))
+TABLES = Path(__file__).parent / "data" / "cf"
+
+
 @pytest.fixture(scope="module")
-def written(result, tmp_path_factory):
+def path(result, tmp_path_factory):
     path = tmp_path_factory.mktemp("nc") / "fields.nc"
-    netcdf.fields_dataset(result, command="hertzshock run nc_pulse --out x").to_netcdf(path)
-    with xr.open_dataset(path) as ds:
+    netcdf.fields_dataset(result, command="hertzshock run nc_pulse --out x").to_netcdf(
+        path, engine="scipy")
+    return path
+
+
+@pytest.fixture(scope="module")
+def written(path):
+    with xr.open_dataset(path, engine="scipy") as ds:
         return ds.load()
+
+
+def test_the_cf_checker_finds_no_error(path):
+    assert (CFCHECKER / "cfchecker").is_dir(), (
+        f"the CF checker is missing from {CFCHECKER}: run `make setup`")
+    done = subprocess.run(
+        [sys.executable, "-c", "import sys; from cfchecker.cfchecks import main; main()",
+         "-s", TABLES / "standard-names.xml", "-a", TABLES / "area-types.xml",
+         "-r", TABLES / "regions.xml", path],
+        capture_output=True, text=True, timeout=300, check=False,
+        env={**os.environ, "PYTHONPATH": str(CFCHECKER)})
+    out = done.stdout
+    assert "Checking against CF Version CF-1.8" in out, out[-2000:] + done.stderr[-2000:]
+    assert "ERRORS detected: 0" in out, out
+    # the only warnings: the string labels `method` and `detector` are coordinate
+    # variables (CF-1.8 wants numbers there) so that ds.sel({"method": ...}) works
+    warnings = re.findall(r"Checking variable: (\S+)\s+-+\s+((?:WARN: .*\n)+)", out)
+    assert sorted(name for name, _ in warnings) == ["detector", "method"], out
+    assert all("(5): Possible incorrect declaration of a coordinate variable" in w
+               for _, w in warnings)
 
 
 def test_every_numeric_variable_and_coordinate_has_units_and_long_name(written):
@@ -57,7 +93,7 @@ def test_every_numeric_variable_and_coordinate_has_units_and_long_name(written):
 
 def test_global_attributes_name_the_conventions_code_paper_and_command(written):
     a = written.attrs
-    assert a["Conventions"] == netcdf.CONVENTIONS == "CF-1.10"
+    assert a["Conventions"] == netcdf.CONVENTIONS == "CF-1.8"
     assert a["title"] == "hertzshock fields: nc_pulse"
     assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\+00:00: hertzshock run nc_pulse "
                         r"--out x", a["history"])
@@ -105,7 +141,7 @@ def test_aligned_view_gives_each_methods_residual_on_the_lattice_points(written,
 
 
 def test_cf_xarray_finds_the_axes(written):
-    assert written.cf.axes == {"T": ["t"], "X": ["n"]}
+    assert written.cf.axes == {"X": ["n"]}  # t is no CF time: nondimensional, no epoch
 
 
 def _py(v):
