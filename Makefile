@@ -11,17 +11,24 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 OUT     ?= out
 
-.PHONY: setup demo test test-all bench lint clean browser
+.PHONY: setup demo test test-all bench lint clean browser docs
 
 setup: $(STAMP)
+
+# The CF checker (tests of fields.nc) goes into a folder of its own, $(VENV)/cfchecker:
+# its netCDF4 must not become xarray's default NetCDF engine for the package.
 
 $(STAMP): pyproject.toml
 	@command -v gfortran >/dev/null 2>&1 || { \
 	  echo "installing gfortran (clawpack builds from source)"; \
 	  apt-get update -qq && apt-get install -y -qq gfortran; }
+	@ldconfig -p | grep -q libudunits2 || { \
+	  echo "installing udunits2 (the CF checker's units library)"; \
+	  apt-get update -qq && apt-get install -y -qq libudunits2-0; }
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip setuptools wheel
-	$(BIN)/python -m pip install -q -e '.[dev]'
+	$(BIN)/python -m pip install -q -e '.[dev,docs]'
+	$(BIN)/python -m pip install -q --upgrade --target $(VENV)/cfchecker cfchecker
 	touch $(STAMP)
 
 # Chromium opens report.html in the tests; checked on every run, not behind the stamp,
@@ -44,6 +51,11 @@ test-all: $(STAMP) browser
 # `make bench BENCH_ARGS=--quick` for the smoke run (~2 min). Raw records: $(OUT)/bench-*.jsonl.
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py --out $(OUT)/bench.json $(BENCH_ARGS)
+
+# The documentation: docs/*.md and the API reference from the docstrings, into
+# $(OUT)/docs/index.html; any warning is an error.
+docs: $(STAMP)
+	$(BIN)/python -m sphinx -b html -W --keep-going -q docs $(OUT)/docs
 
 lint: $(STAMP)
 	$(BIN)/ruff check lattice continuum compare tests
