@@ -54,7 +54,8 @@ import numpy as np
 
 from .citation import paper_reference, source
 
-__all__ = ["COMMAND", "CONVENTIONS", "fields_dataset", "result_parts"]
+__all__ = ["COMMAND", "CONVENTIONS", "describe_summary", "fields_dataset", "flatten",
+           "global_attrs", "read_table", "result_parts", "table_variables", "unflatten"]
 
 #: The command line being served, for ``history`` (set by the ``hertzshock`` entry point;
 #: unset, ``sys.argv`` is used).
@@ -372,6 +373,50 @@ def _shock_vars(shock, data: dict, coords: dict, attrs: dict) -> None:
                                 "shock time against the detector settings"))
 
 
+def global_attrs(title: str, *, command: str | None = None,
+                 history: str | None = None) -> dict:
+    """The global attributes of every NetCDF file hertzshock writes: ``Conventions``,
+    ``title``, ``institution``, ``source``, ``history`` (earlier lines, then the UTC time
+    and the command line: ``command``, else :data:`COMMAND`, else ``sys.argv``),
+    ``references``, ``date_created`` and ``comment`` (the units)."""
+    now = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+    command = command if command is not None else COMMAND.get() or shlex.join(sys.argv)
+    line = f"{now}: {command}"
+    return {"Conventions": CONVENTIONS, "title": title,
+            "institution": "hertzshock developers", "source": source(),
+            "history": line if not history else f"{history}\n{line}",
+            "references": paper_reference(), "date_created": now,
+            "comment": "Nondimensional chain units: lattice time t and contact index n; the "
+                       "continuum's X = eps n and T = eps t; strain positive in compression "
+                       "(units 1)."}
+
+
+#: What the columns of a sweep's summary.nc are (the rest: the column's name).
+SUMMARY_NAMES = {
+    "predicted": "predicted shock time t_s (lattice time)",
+    "numerical": "numerical shock time T_S of the hump detector (lattice time)",
+    "seconds": "wall seconds of the point", "point": "point index",
+    "p": "exponent p", "delta0": "precompression delta0", "eps": "long-wave scale eps",
+    "a": "pulse amplitude a", "b": "pulse inverse width b", "status": "point status",
+    "error": "error of a failed point", "key": "content key of the point",
+}
+
+
+def describe_summary(ds):
+    """``ds`` (a sweep's point table) with ``long_name`` on every variable and
+    coordinate and ``units = "1"`` on the numeric ones (every quantity is
+    nondimensional); attributes already set are kept."""
+    for name in (*ds.data_vars, *ds.coords):
+        attrs = ds[name].attrs
+        what = SUMMARY_NAMES.get(name) or (
+            f"numerical shock time of the {name[len('numerical_'):]} detector (lattice time)"
+            if name.startswith("numerical_") else name.replace("_", " "))
+        attrs.setdefault("long_name", what)
+        if ds[name].dtype.kind in "fiub":
+            attrs.setdefault("units", _NONDIM)
+    return ds
+
+
 def fields_dataset(result, *, command: str | None = None, history: str | None = None):
     """The result's fields as one CF-style ``xarray.Dataset`` (what ``fields.nc``
     holds; the layout is in the module docstring).
@@ -400,16 +445,7 @@ def fields_dataset(result, *, command: str | None = None, history: str | None = 
     scored = _aligned_vars(result, eps, data, coords)
     if "t" in coords:
         coords["continuum_time"] = ("t", eps * coords["t"][1], _nd("continuum time T = eps t"))
-    now = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-    command = command if command is not None else COMMAND.get() or shlex.join(sys.argv)
-    line = f"{now}: {command}"
-    attrs = {"Conventions": CONVENTIONS, "title": f"hertzshock fields: {scene.name}",
-             "institution": "hertzshock developers", "source": source(),
-             "history": line if not history else f"{history}\n{line}",
-             "references": paper_reference(), "date_created": now,
-             "comment": "Nondimensional chain units: lattice time t and contact index n; "
-                        "the continuum's X = eps n and T = eps t; strain positive in "
-                        "compression (units 1)."}
+    attrs = global_attrs(f"hertzshock fields: {scene.name}", command=command, history=history)
     attrs.update(_scene_attrs(scene))
     plan = getattr(result, "plan", None)
     for key in ("sites", "center", "t_s", "lattice_end", "record"):

@@ -123,9 +123,13 @@ class SweepResult:
         return score_rows(self.points, self.records, self.sweep.columns)
 
     def to_xarray(self):
-        """The point table as an ``xarray.Dataset`` (what ``summary.nc`` holds)."""
-        return to_dataset(self.rows, list(self.sweep.columns.values()),
-                          grid=self.sweep.mode == "grid", attrs=self._attrs())
+        """The point table as an ``xarray.Dataset`` (what ``summary.nc`` holds), with the
+        CF-style attributes of :func:`compare.netcdf.describe_summary`."""
+        from ..netcdf import describe_summary
+
+        ds = to_dataset(self.rows, list(self.sweep.columns.values()),
+                        grid=self.sweep.mode == "grid", attrs=self._attrs())
+        return describe_summary(ds)
 
     def manifest(self) -> dict:
         from .._io import versions
@@ -142,13 +146,14 @@ class SweepResult:
                 "versions": versions()}
 
     def _attrs(self) -> dict:
-        import json
+        from ..netcdf import flatten, global_attrs
 
         m = self.manifest()
-        return {"title": f"hertzshock sweep {self.sweep.name}",
-                "source": "hertzshock sweep", "sweep": self.sweep.to_toml(),
-                "manifest": json.dumps({k: v for k, v in m.items() if k != "versions"}),
-                "versions": json.dumps(m["versions"])}
+        return {**global_attrs(f"hertzshock sweep {self.sweep.name}"),
+                "sweep_name": self.sweep.name, "sweep_toml": self.sweep.to_toml(),
+                **flatten({k: v for k, v in m.items() if k not in ("versions", "written")},
+                          "manifest"),
+                **flatten(m["versions"], "version")}
 
     def write(self, out=None) -> list[Path]:
         """Write the summaries, figures and report into ``out`` (default: ``self.out``)."""

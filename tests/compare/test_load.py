@@ -12,6 +12,7 @@ import compare.run  # noqa: F401  (loads the module patched below)
 from compare import load
 from compare.cli import main
 from compare.loading import LoadError, redraw
+from compare.report import FOOTER
 from compare.result import SceneResult
 from compare.sweeps import SweepResult
 
@@ -74,6 +75,7 @@ def test_load_returns_the_scene_result(scene_dir):
     assert result.lattice.record_t is not None and result.shock.numerical
     saved = json.loads((scene_dir / "scores.json").read_text())
     assert len(result.scores) == len(saved["scores"])
+    assert (scene_dir / "report.md").read_text().rstrip().endswith(FOOTER)  # the paper
 
 
 def test_plot_redraws_the_same_report_without_computing(scene_dir, tmp_path, monkeypatch,
@@ -103,6 +105,15 @@ def test_sweep_folder_loads_and_redraws(tmp_path, monkeypatch):
                  "--json"]) == 0
     result = load(first)
     assert isinstance(result, SweepResult) and result.stored == 2 and result.computed == 2
+    with xr.open_dataset(first / "summary.nc", engine="scipy") as ds:  # CF-style too
+        assert ds.attrs["Conventions"] == "CF-1.8" and "Yasuda" in ds.attrs["references"]
+        assert "hertzshock sweep" in ds.attrs["history"] and ds.attrs["manifest__computed"] == 2
+        assert ds.attrs["sweep_toml"] == result.sweep.to_toml()
+        for name in (*ds.data_vars, *ds.coords):
+            assert ds[name].attrs["long_name"], name
+            if ds[name].dtype.kind in "fiu":
+                assert ds[name].attrs["units"] == "1", name
+        assert ds["predicted"].attrs["long_name"].startswith("predicted shock time")
     _no_compute(monkeypatch)
     out = tmp_path / "again"
     assert main(["plot", str(first), "--out", str(out)]) == 0
