@@ -1,6 +1,6 @@
 """Installed as a user installs it: the wheel, into a fresh virtual environment.
 
-The wheel is built from this checkout (no build isolation: the build backend of the
+The wheel is built from a copy of this checkout (no build isolation: the build backend of the
 test environment, so nothing is downloaded), installed with pip into a new venv
 without an editable install and without the repository on the path; the dependencies
 come from the test environment's site-packages through a ``.pth`` line (as a plain
@@ -9,6 +9,7 @@ runs from an empty folder.
 """
 
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -33,9 +34,13 @@ def _run(cmd, **kw):
 
 @pytest.mark.slow
 def test_wheel_installs_and_runs_a_builtin_scene(tmp_path):
+    source = tmp_path / "source"  # a copy: the build writes build/ and *.egg-info there
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(
+        ".git", ".venv", "out", "build", "*.egg-info", "__pycache__", ".*_cache",
+        ".hypothesis"))
     dist = tmp_path / "dist"
     _run([sys.executable, "-m", "build", "--wheel", "--sdist", "--no-isolation",
-          "--outdir", dist, ROOT], cwd=tmp_path)
+          "--outdir", dist, source], cwd=tmp_path)
     (wheel,) = dist.glob("hertzshock-*.whl")
     names = zipfile.ZipFile(wheel).namelist()
     assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)

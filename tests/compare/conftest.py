@@ -54,3 +54,32 @@ class Browser:
 @pytest.fixture
 def browser(tmp_path) -> Browser:
     return Browser(tmp_path)
+
+
+#: A small pulse scene with everything a report can show: two continuum methods (the
+#: characteristics stop at T_s, so the two have different times), the space-time
+#: record, the numerical shock time and scores. A few seconds to run.
+PULSE = """
+name = "pulse"
+[material]
+p = 1.5
+delta0 = 0.01
+[initial]
+profile = "sech"
+a = 0.01
+b = 0.3
+[solvers.characteristics]
+[solvers.godunov]
+cells_per_site = 2
+[outputs]
+profile_times = [0.0, "0.5 Ts", "1.5 Ts"]
+spacetime = true
+shock_time = true
+scores = ["linf", "l1", "shape"]
+"""
+
+
+@pytest.fixture(scope="session")
+def pulse_toml() -> str:
+    """The TOML text of :data:`PULSE`."""
+    return PULSE

@@ -16,25 +16,6 @@ from compare.report import FOOTER
 from compare.result import SceneResult
 from compare.sweeps import SweepResult
 
-SCENE = """
-name = "load_pulse"
-[material]
-p = 1.5
-delta0 = 0.01
-[initial]
-profile = "sech"
-a = 0.01
-b = 0.3
-[solvers.characteristics]
-[solvers.godunov]
-cells_per_site = 2
-[outputs]
-profile_times = [0.0, "0.5 Ts", "1.5 Ts"]
-spacetime = true
-shock_time = true
-scores = ["linf", "l1", "shape"]
-"""
-
 SWEEP = """
 name = "two"
 base = "fig3a"
@@ -59,9 +40,9 @@ def _no_compute(monkeypatch):
 
 
 @pytest.fixture(scope="module")
-def scene_dir(tmp_path_factory):
+def scene_dir(tmp_path_factory, pulse_toml):
     root = tmp_path_factory.mktemp("load")
-    (root / "scene.toml").write_text(SCENE)
+    (root / "scene.toml").write_text(pulse_toml)
     out = root / "run"
     assert main(["run", str(root / "scene.toml"), "--out", str(out)]) == 0
     return out
@@ -70,7 +51,7 @@ def scene_dir(tmp_path_factory):
 def test_load_returns_the_scene_result(scene_dir):
     result = load(scene_dir)
     assert isinstance(result, SceneResult)
-    assert result.scene.name == "load_pulse" and result.scene.source.endswith("scene.toml")
+    assert result.scene.name == "pulse" and result.scene.source.endswith("scene.toml")
     assert set(result.continuum) == {"characteristics", "godunov"} == set(result.aligned)
     assert result.lattice.record_t is not None and result.shock.numerical
     saved = json.loads((scene_dir / "scores.json").read_text())

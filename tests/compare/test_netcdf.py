@@ -17,30 +17,10 @@ from compare.citation import PAPER, git_commit, version
 from compare.run import run
 from compare.scene import Scene
 
-#: Two methods with different times (characteristics stop at T_s), scores, shock times.
-SCENE = """
-name = "nc_pulse"
-[material]
-p = 1.5
-delta0 = 0.01
-[initial]
-profile = "sech"
-a = 0.01
-b = 0.3
-[solvers.characteristics]
-[solvers.godunov]
-cells_per_site = 2
-[outputs]
-profile_times = [0.0, "0.5 Ts", "1.5 Ts"]
-spacetime = true
-shock_time = true
-scores = ["linf", "l1"]
-"""
-
 
 @pytest.fixture(scope="module")
-def result():
-    return run(Scene.from_toml(SCENE, source="test:nc_pulse"))
+def result(pulse_toml):
+    return run(Scene.from_toml(pulse_toml, source="test:pulse"))
 
 
 #: The CF checker lives in its own folder beside the environment (``make setup`` puts it
@@ -52,7 +32,7 @@ TABLES = Path(__file__).parent / "data" / "cf"
 @pytest.fixture(scope="module")
 def path(result, tmp_path_factory):
     path = tmp_path_factory.mktemp("nc") / "fields.nc"
-    netcdf.fields_dataset(result, command="hertzshock run nc_pulse --out x").to_netcdf(
+    netcdf.fields_dataset(result, command="hertzshock run pulse --out x").to_netcdf(
         path, engine="scipy")
     return path
 
@@ -94,8 +74,8 @@ def test_every_numeric_variable_and_coordinate_has_units_and_long_name(written):
 def test_global_attributes_name_the_conventions_code_paper_and_command(written):
     a = written.attrs
     assert a["Conventions"] == netcdf.CONVENTIONS == "CF-1.8"
-    assert a["title"] == "hertzshock fields: nc_pulse"
-    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\+00:00: hertzshock run nc_pulse "
+    assert a["title"] == "hertzshock fields: pulse"
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\+00:00: hertzshock run pulse "
                         r"--out x", a["history"])
     assert a["source"].startswith(f"hertzshock {version()}")
     if git_commit() is not None:  # these tests run from a checkout

@@ -7,25 +7,10 @@ import pytest
 import compare
 from compare.sweeps import Sweep, SweepResult
 
-SCENE = """
-name = "repr_pulse"
-[material]
-p = 1.5
-delta0 = 0.01
-[initial]
-profile = "sech"
-a = 0.01
-b = 0.3
-[solvers.godunov]
-[outputs]
-profile_times = [0.0, "0.5 Ts"]
-scores = ["linf"]
-"""
-
 
 @pytest.fixture(scope="module")
-def result():
-    return compare.run(compare.Scene.from_toml(SCENE, source="test"))
+def result(pulse_toml):
+    return compare.run(compare.Scene.from_toml(pulse_toml, source="test"))
 
 
 def _one_line(text: str, *parts: str) -> None:
@@ -44,8 +29,8 @@ def test_lattice_and_continuum_reprs_are_one_line(result):
 
 
 def test_result_plan_and_sweep_reprs_are_one_line(result):
-    _one_line(repr(result), "SceneResult repr_pulse", "godunov", "score records")
-    _one_line(repr(result.plan), "Plan repr_pulse", "lattice", "godunov", "linf")
+    _one_line(repr(result), "SceneResult pulse", "godunov", "score records")
+    _one_line(repr(result.plan), "Plan pulse", "lattice", "godunov", "linf")
     sweep = Sweep.from_toml('name = "s"\nbase = "fig3a"\n[axes]\n"material.p" = [1.5, 2.0]\n')
     swept = SweepResult(sweep=sweep, out=None, records={}, executor="serial")
     _one_line(repr(swept), "SweepResult s", "0 of 2 points")
