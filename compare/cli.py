@@ -1,7 +1,7 @@
 """The ``hertzshock`` command line: thin, it parses, calls the public API, writes files.
 
 The one argument parser of the project: ``reproduce``, ``run``, ``converge``,
-``work-precision``, ``sweep``, ``methods``, ``shock-time``, ``demo`` and ``bench`` (the
+``work-precision``, ``sweep``, ``plot``, ``methods``, ``shock-time``, ``demo`` and ``bench`` (the
 tools of the ``benchmarks`` package of a source checkout). Each subcommand is a small
 ``_add_<name>`` function (its arguments) and a ``_<name>`` function (its work). Bad input
 gives one clear line on stderr and exit code 2, a failed run one line and exit code 1,
@@ -19,6 +19,7 @@ import json
 import logging
 import os
 import re
+import shlex
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -383,6 +384,30 @@ def _add_reproduce(sub) -> None:
     r.set_defaults(func=_reproduce)
 
 
+def _add_plot(sub) -> None:
+    g = _subcommand(sub, "plot", help="redraw the report and figures of a run or sweep folder "
+                                      "from its stored data (computes nothing)",
+                    description="Redraw the report, the figures, scores.json and scene.toml "
+                                "of a folder written by hertzshock run or hertzshock sweep, "
+                                "from its stored files alone.")
+    g.add_argument("folder", help="a folder written by `hertzshock run` or `hertzshock sweep`")
+    g.add_argument("--out", default=None,
+                   help="write the redrawn files here (default: into FOLDER itself)")
+    _add_json(g, "the list of files written")
+    g.set_defaults(func=_plot)
+
+
+def _plot(args) -> int:
+    """``hertzshock plot DIR [--out DIR2]``: redraw a run's or a sweep's report."""
+    from .loading import redraw
+
+    out = _out(args.out) if args.out is not None else None
+    paths = redraw(args.folder, out)
+    _emit(args, [str(p) for p in paths],
+          f"{args.folder}: redrew {len(paths)} files in {args.out or args.folder}")
+    return 0
+
+
 def _reproduce(args) -> int:
     from .reproduce import reproduce
 
@@ -649,8 +674,8 @@ def _bench(args) -> int:
 
 # --------------------------------------------------------------------------- entry point
 
-SUBCOMMANDS = (_add_reproduce, _add_run, _add_studies, _add_sweep, _add_methods,
-               _add_shock_time, _add_demo, _add_bench)
+SUBCOMMANDS = (_add_reproduce, _add_run, _add_plot, _add_studies, _add_sweep,
+               _add_methods, _add_shock_time, _add_demo, _add_bench)
 
 
 def parser() -> Parser:
@@ -666,7 +691,17 @@ def parser() -> Parser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from .netcdf import COMMAND
+
     argv = list(sys.argv[1:] if argv is None else argv)
+    token = COMMAND.set(shlex.join([PROG, *argv]))  # the `history` of fields.nc
+    try:
+        return _main(argv)
+    finally:
+        COMMAND.reset(token)
+
+
+def _main(argv: list[str]) -> int:
     logging_state = None
     try:
         ap = parser()

@@ -82,6 +82,24 @@ class SweepResult:
     seconds: float = 0.0
     paths: list = field(default_factory=list)
 
+    def __repr__(self) -> str:
+        return (f"<SweepResult {self.sweep.name}: {self.stored} of {self.unique} points stored "
+                f"({self.computed} computed, {self.reused} reused, {self.failed} failed), "
+                f"{self.executor or 'no executor'}, {self.seconds:.3g} s>")
+
+    def _repr_html_(self) -> str:
+        from .._repr import table
+
+        rows = self.rows
+        keys = [k for k in (rows[0] if rows else {}) if k not in ("key", "error")]
+        status = table(f"SweepResult {self.sweep.name}", [
+            ("axes", ", ".join(f"{a} ({len(v)})" for a, v in self.sweep.axes.items())),
+            ("points", f"{self.stored} of {self.unique} stored"),
+            ("this run", f"{self.computed} computed, {self.reused} reused, {self.failed} "
+                         f"failed, {self.seconds:.3g} s on {self.executor or '-'}")])
+        return status + (table("points", [[r.get(k) for k in keys] for r in rows], keys)
+                         if rows else "")
+
     @property
     def points(self):
         return self.sweep.points()
@@ -105,10 +123,14 @@ class SweepResult:
         return score_rows(self.points, self.records, self.sweep.columns)
 
     def to_xarray(self):
-        """The point table as an ``xarray.Dataset`` (what ``summary.nc`` holds)."""
-        return to_dataset(self.rows, list(self.sweep.columns.values()),
-                          grid=self.sweep.mode == "grid", attrs=self._attrs(),
-                          scores=self.score_rows)
+        """The point table as an ``xarray.Dataset`` (what ``summary.nc`` holds), with the
+        CF-style attributes of :func:`compare.netcdf.describe_summary`."""
+        from ..netcdf import describe_summary
+
+        ds = to_dataset(self.rows, list(self.sweep.columns.values()),
+                        grid=self.sweep.mode == "grid", attrs=self._attrs(),
+                        scores=self.score_rows)
+        return describe_summary(ds)
 
     def manifest(self) -> dict:
         from .._io import versions
@@ -125,13 +147,14 @@ class SweepResult:
                 "versions": versions()}
 
     def _attrs(self) -> dict:
-        import json
+        from ..netcdf import flatten, global_attrs
 
         m = self.manifest()
-        return {"title": f"hertzshock sweep {self.sweep.name}",
-                "source": "hertzshock sweep", "sweep": self.sweep.to_toml(),
-                "manifest": json.dumps({k: v for k, v in m.items() if k != "versions"}),
-                "versions": json.dumps(m["versions"])}
+        return {**global_attrs(f"hertzshock sweep {self.sweep.name}"),
+                "sweep_name": self.sweep.name, "sweep_toml": self.sweep.to_toml(),
+                **flatten({k: v for k, v in m.items() if k not in ("versions", "written")},
+                          "manifest"),
+                **flatten(m["versions"], "version")}
 
     def write(self, out=None) -> list[Path]:
         """Write the summaries, figures and report into ``out`` (default: ``self.out``)."""
@@ -145,7 +168,7 @@ class SweepResult:
         rows, srows = self.rows, self.score_rows
         manifest = self.manifest()
         files = {"summary.csv": to_csv(rows),
-                 "summary.nc": lambda path: self.to_xarray().to_netcdf(path),
+                 "summary.nc": lambda path: self.to_xarray().to_netcdf(path, engine="scipy"),
                  "sweep.toml": self.sweep.to_toml(),
                  "sweep.json": json.dumps(plain(manifest), indent=2, default=str,
                                           allow_nan=False) + "\n"}
