@@ -2,7 +2,8 @@ r"""Initial states of a chain: displacements, velocities and the boundary data.
 
 The constructors cover the paper's initialisation from a strain profile
 (:meth:`State.from_strain`), explicit displacements (:meth:`State.from_displacement`),
-an impact (:meth:`State.striker`) and a piston (:meth:`State.piston`).
+an impact (:meth:`State.striker`), a piston (:meth:`State.piston`) and Riemann data, a
+strain step whose part behind moves with a piston (:meth:`State.riemann`).
 """
 
 from __future__ import annotations
@@ -13,8 +14,24 @@ import numpy as np
 
 from . import _validate as check
 from .chain import Chain
+from .laws import Hertz
 
 __all__ = ["State"]
+
+#: Gauss-Legendre nodes of the simple-wave integral of a law without a closed form.
+_QUAD_NODES = 64
+
+
+def _simple_wave_velocity(law, lo: float, hi: float) -> float:
+    """``int_lo^hi sqrt(F'(s)) ds``: closed form for Hertz (its stiffness may be singular
+    at zero compression), Gauss-Legendre on ``_QUAD_NODES`` nodes for smooth laws."""
+    if isinstance(law, Hertz):
+        q = (law.p + 1.0) / 2.0
+        return 2.0 * np.sqrt(law.p) / (law.p + 1.0) * (
+            max(law.delta0 + hi, 0.0) ** q - max(law.delta0 + lo, 0.0) ** q)
+    x, w = np.polynomial.legendre.leggauss(_QUAD_NODES)
+    s = 0.5 * (hi - lo) * x + 0.5 * (hi + lo)
+    return float(0.5 * (hi - lo) * np.sum(w * np.sqrt(law.stiffness(s))))
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -111,6 +128,50 @@ class State:
         velocity = check.positive("velocity", velocity)
         z = np.zeros(chain.sites)
         return cls(u=z, v=z.copy(), piston_velocity=velocity, kind="piston")
+
+    @classmethod
+    def riemann(cls, chain: Chain, left: float, right: float, at: int, velocity=None):
+        r"""A strain step: ``left`` on the contacts ``k < at``, ``right`` on the others.
+
+        The beads ahead (``n >= at``) are at rest; those behind move at ``velocity``, and
+        so does the left wall (a piston), so that the part behind stays uniform.  The
+        default ``velocity`` is :math:`V = \int_{right}^{left} \sqrt{F'(s)}\,ds`, the
+        right-going simple wave's Riemann invariant: the long-wave limit then carries a
+        single right-going wave (a dispersive shock or a fan), nothing to the left.
+        ``V < 0`` for a step down (the piston pulls out).
+
+        Parameters
+        ----------
+        chain : Chain
+            A chain with the fixed boundary.
+        left, right : float
+            Strains behind and ahead, finite, each at least ``-delta0`` for a Hertz law.
+        at : int
+            First contact of the part ahead, ``1 <= at < n_contacts``.
+        velocity : float, optional
+            Velocity of the part behind; default the simple wave's ``V``.
+        """
+        if chain.boundary != "fixed":
+            raise ValueError(
+                f"`boundary` = {chain.boundary!r} cannot carry Riemann data (its part "
+                "behind moves with the left wall); allowed: 'fixed'"
+            )
+        left, right = check.finite("left", left), check.finite("right", right)
+        at = check.integer("at", at, 1, chain.n_contacts - 1)
+        law = chain.law
+        floor = -getattr(law, "delta0", -np.inf)
+        for name, y in (("left", left), ("right", right)):
+            if y < floor:
+                raise ValueError(f"`{name}` = {y!r} is below zero compression; allowed: "
+                                 f"{name} >= -delta0 = {floor!r}")
+        if velocity is None:
+            velocity = _simple_wave_velocity(law, right, left)
+        velocity = check.finite("velocity", velocity)
+        y = np.where(np.arange(chain.n_contacts) < at, left, right)
+        u = -np.cumsum(y)[:chain.sites]
+        v = np.where(np.arange(chain.sites) < at, velocity, 0.0)
+        return cls(u=u, v=v, walls=(0.0, float(-y.sum())), piston_velocity=velocity,
+                   kind="riemann")
 
     # -- derived ---------------------------------------------------------------
     def strain(self, chain: Chain) -> np.ndarray:

@@ -1,0 +1,332 @@
+r"""The Riemann atlas: the chain's dispersive shocks and fans against every prediction.
+
+Every point is a strain step between the compressions ``delta0`` and ``delta0 + D``
+with ``delta0 + D = 1`` (the exponent's scaling makes only ``D / delta0`` and ``p``
+matter, and so every run has the sound speed ``sqrt(p)`` on its more compressed side);
+``ratio = D / delta0`` runs over :data:`FULL` or :data:`QUICK`, ``inf`` being the sonic
+vacuum ``delta0 = 0``.  For each exponent the step is launched both ways round
+(:meth:`lattice.State.riemann`: the part behind moves with a piston at the simple
+wave's velocity): the ``"dsw"`` orientation (compressive for p > 1, decompressive for
+p < 1) and the ``"fan"`` one.  The edges are measured (:mod:`compare.edges`) and set
+beside every prediction of :data:`continuum.whitham.PREDICTIONS` with the relative
+error ``measured / predicted - 1``.
+
+p < 1 has no sonic-vacuum point: its sound speed ``sqrt(p) x^((p-1)/2)`` is infinite
+at zero compression, where neither the chain's stability limit nor any long-wave
+theory exists.
+
+Run time: each point lasts long enough for the train to hold about ``OSCILLATIONS``
+wavelengths (a fan: ``FAN_BEADS`` beads), capped so that the point's bead-steps stay
+within its budget; the weakest jumps (long, slowly forming trains on long chains) are
+the capped ones and dominate the cost.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._io import plain, write_folder
+from .edges import measure_dsw, measure_fan
+
+__all__ = ["FULL", "QUICK", "AtlasPlan", "AtlasPoint", "atlas", "run_point", "summary_rows",
+           "write_atlas"]
+
+#: Wavelengths the train should span at the last time, before the budget caps it.
+OSCILLATIONS = 30
+#: Beads a fan should span at the last time.
+FAN_BEADS = 300
+#: Snapshots per run (the fits use the last half).
+SNAPSHOTS = 41
+#: Relative error within which a theory "holds" in the summary.
+TOLERANCE = 0.05
+#: The quantities compared, measured name -> prediction attribute.
+QUANTITIES = {"leading": "leading", "trailing": "trailing",
+              "lead_amplitude": "lead_amplitude",
+              "trailing_wavenumber": "trailing_wavenumber"}
+
+
+@dataclass(frozen=True, kw_only=True)
+class AtlasPlan:
+    """The points of an atlas: exponents, jump ratios of the DSWs and of the fans, and
+    each point's budget of bead-steps (sites times steps)."""
+
+    name: str
+    exponents: tuple[float, ...]
+    ratios: tuple[float, ...]
+    fan_ratios: tuple[float, ...]
+    budget: float
+
+    def points(self) -> list[AtlasPoint]:
+        out = []
+        for p in self.exponents:
+            for wave, ratios in (("dsw", self.ratios), ("fan", self.fan_ratios)):
+                out.extend(AtlasPoint(p=p, ratio=r, wave=wave, budget=self.budget)
+                           for r in ratios if p > 1 or math.isfinite(r))
+        return out
+
+
+#: The full atlas: D / d0 from 0.01 to 10 and the sonic vacuum, p = 0.5, 1.5, 2.5.
+FULL = AtlasPlan(name="full", exponents=(1.5, 2.5, 0.5),
+                 ratios=(0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, math.inf),
+                 fan_ratios=(0.1, 1.0, 10.0, math.inf), budget=1.5e9)
+#: The quick atlas: three jumps and the vacuum at p = 1.5, two jumps at p = 0.5.
+QUICK = AtlasPlan(name="quick", exponents=(1.5, 0.5), ratios=(0.1, 1.0, 10.0, math.inf),
+                  fan_ratios=(1.0,), budget=1.2e8)
+
+
+@dataclass(frozen=True, kw_only=True)
+class AtlasPoint:
+    """One Riemann problem of the atlas (module docstring)."""
+
+    p: float
+    ratio: float
+    wave: str
+    budget: float = FULL.budget
+
+    def data(self):
+        """The :class:`continuum.whitham.RiemannData` of this point."""
+        from continuum.whitham import riemann_data
+
+        if not (self.ratio > 0):
+            raise ValueError(f"`ratio` must be > 0 (or inf), got {self.ratio!r}")
+        if self.wave not in ("dsw", "fan"):
+            raise ValueError(f"`wave` must be 'dsw' or 'fan', got {self.wave!r}")
+        d0, D = (1 / (1 + self.ratio), self.ratio / (1 + self.ratio)) if math.isfinite(
+            self.ratio) else (0.0, 1.0)
+        compressive = (self.wave == "dsw") == (self.p > 1)
+        left, right = (D, 0.0) if compressive else (0.0, D)
+        return riemann_data(self.p, d0, left, right)
+
+
+def _layout(point: AtlasPoint, data, preds) -> tuple[float, int, int]:
+    """Duration, first contact ahead and sites of ``point``'s run."""
+    fast = [data.c_left, data.c_right] + [e.leading for e in preds.values()]
+    slow = [0.0] + [e.trailing for e in preds.values()]
+    s_max = 1.25 * max(s for s in fast if math.isfinite(s))
+    s_min = min(s for s in slow if math.isfinite(s))
+    if data.wave == "dsw":
+        ref = preds["fit_longwave"]
+        k = preds["fit_chain"].trailing_wavenumber
+        k = k if math.isfinite(k) else 2.0
+        width = max(ref.leading - ref.trailing, 0.05 * s_max)
+        duration = OSCILLATIONS * 2 * math.pi / k / width
+    else:
+        duration = FAN_BEADS / (data.c_right - data.c_left)
+    # bead-steps ~ sites * duration / dt with dt ~ 0.3 / c_max: cap at the budget
+    c_top = math.sqrt(data.p)
+    cap = math.sqrt(point.budget * 0.3 / c_top / (s_max - min(s_min, 0.0) * 1.2))
+    duration = min(duration, cap)
+    at = int(math.ceil(max(-s_min, 0.0) * 1.2 * duration)) + 60
+    sites = at + int(math.ceil(s_max * duration)) + 60
+    return duration, at, sites
+
+
+def run_point(point: AtlasPoint) -> list[dict]:
+    """Run one point on the chain and tabulate it: one row per prediction and quantity,
+    ``{"p", "ratio", "wave", "method", "quantity", "measured", "stderr", "spread",
+    "predicted", "rel_error", "valid"}``, plus a ``"cost"`` row."""
+    from continuum.whitham import predict_all
+    from lattice import Chain, Hertz, State, simulate
+
+    data = point.data()
+    preds = predict_all(data)
+    duration, at, sites = _layout(point, data, preds)
+    chain = Chain(law=Hertz(p=data.p, delta0=data.delta0), sites=sites, boundary="fixed")
+    state = State.riemann(chain, data.left, data.right, at=at)
+    clock = time.perf_counter()
+    run = simulate(chain, state, np.linspace(0.0, duration, SNAPSHOTS))
+    wall = time.perf_counter() - clock
+    base = {"p": data.p, "ratio": point.ratio, "wave": data.wave}
+    rows = []
+    if data.wave == "dsw":
+        m = measure_dsw(run.t, run.n, run.strain, data.left, data.right)
+        measured = {"leading": (m.leading.value, m.leading.stderr, m.leading.spread),
+                    "trailing": (m.trailing.value, m.trailing.stderr, m.trailing.spread),
+                    "lead_amplitude": (m.lead_amplitude, math.nan, m.lead_amplitude_spread),
+                    "trailing_wavenumber": (m.trailing_wavenumber, math.nan, math.nan)}
+        extra = {"plateau": m.plateau, "plateau_expected": data.left}
+    else:
+        m = measure_fan(run.t, run.n, run.strain, data, at - 0.5)
+        measured = {"leading": (m.head.value, m.head.stderr, m.head.spread),
+                    "trailing": (m.tail.value, m.tail.stderr, m.tail.spread)}
+        preds = {"fan": _fan_levels(preds["fan"], m)}
+        extra = {"l1_last": float(m.l1[-1])}
+    for q, (value, err, spread) in measured.items():
+        for name, pred in preds.items():
+            target = getattr(pred, QUANTITIES[q])
+            rel = value / target - 1 if math.isfinite(target) and target != 0 else math.nan
+            rows.append({**base, "method": name, "quantity": q, "measured": value,
+                         "stderr": err, "spread": spread, "predicted": target,
+                         "rel_error": rel, "valid": bool(pred.valid)})
+    rows.append({**base, "method": "lattice", "quantity": "cost", "duration": duration,
+                 "sites": sites, "steps": run.stats.steps, "seconds": wall, **extra})
+    return rows
+
+
+def _fan_levels(pred, m):
+    """The fan prediction at the measured crossing levels (see :mod:`compare.edges`)."""
+    from continuum.whitham import EdgePrediction
+
+    return EdgePrediction(method=pred.method, leading=m.head_exact, trailing=m.tail_exact)
+
+
+def atlas(plan: AtlasPlan = QUICK, workers: int = 1) -> list[dict]:
+    """Run every point of ``plan`` (on ``workers`` processes) and return all rows."""
+    points = plan.points()
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            chunks = list(pool.map(run_point, points))
+    else:
+        chunks = [run_point(pt) for pt in points]
+    return [row for chunk in chunks for row in chunk]
+
+
+def summary_rows(rows: list[dict], tolerance: float = TOLERANCE) -> list[dict]:
+    """Per exponent, wave, method and quantity: the largest ratio up to which every point
+    (from the weakest up) stays within ``tolerance``, and the worst error there."""
+    keys = sorted({(r["p"], r["wave"], r["method"], r["quantity"]) for r in rows
+                   if r["quantity"] != "cost"})
+    out = []
+    for p, wave, method, q in keys:
+        pts = sorted((r for r in rows if (r["p"], r["wave"], r["method"], r["quantity"])
+                      == (p, wave, method, q)), key=lambda r: r["ratio"])
+        holds, worst = None, 0.0
+        for r in pts:
+            e = r["rel_error"]
+            if not (math.isfinite(e) and abs(e) <= tolerance):
+                break
+            holds, worst = r["ratio"], max(worst, abs(e))
+        if all(not math.isfinite(r["rel_error"]) for r in pts):
+            continue
+        out.append({"p": p, "wave": wave, "method": method, "quantity": q,
+                    "within_to_ratio": holds, "worst_error_there": worst if holds else None})
+    return out
+
+
+def _fmt(x, digits=4) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, float):
+        if math.isnan(x):
+            return "-"
+        if math.isinf(x):
+            return "inf"
+        return f"{x:.{digits}g}"
+    return str(x)
+
+
+def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
+    lines = [f"# Riemann atlas ({plan.name})", "",
+             "Lattice edges against every prediction; `rel` is measured / predicted - 1; "
+             "`±` is the fit's standard error, `spread` the range over the fit windows. "
+             "`valid` = no marks a theory used outside its stated range. Strains: the "
+             "step between compressions d0 and d0 + D = 1.", ""]
+    for p in plan.exponents:
+        for wave in ("dsw", "fan"):
+            sel = [r for r in rows if r["p"] == p and r["wave"] == wave
+                   and r["quantity"] != "cost"]
+            if not sel:
+                continue
+            lines += [f"## p = {p}, {wave}", "",
+                      "| D/d0 | quantity | lattice | ± | spread | method | predicted | rel "
+                      "| valid |", "|---|---|---|---|---|---|---|---|---|"]
+            for r in sorted(sel, key=lambda r: (r["ratio"], r["quantity"], r["method"])):
+                lines.append(
+                    f"| {_fmt(r['ratio'])} | {r['quantity']} | {_fmt(r['measured'], 5)} | "
+                    f"{_fmt(r['stderr'], 2)} | {_fmt(r['spread'], 2)} | {r['method']} | "
+                    f"{_fmt(r['predicted'], 5)} | {_fmt(r['rel_error'], 3)} | "
+                    f"{'yes' if r['valid'] else 'no'} |")
+            lines.append("")
+    lines += [f"## Where each theory stays within {TOLERANCE:.0%}", "",
+              "| p | wave | method | quantity | holds up to D/d0 | worst there |",
+              "|---|---|---|---|---|---|"]
+    for s in summary_rows(rows):
+        lines.append(f"| {s['p']} | {s['wave']} | {s['method']} | {s['quantity']} | "
+                     f"{_fmt(s['within_to_ratio'])} | {_fmt(s['worst_error_there'], 3)} |")
+    cost = [r for r in rows if r["quantity"] == "cost"]
+    lines += ["", "## Cost", "", "| p | wave | D/d0 | duration | sites | steps | seconds |",
+              "|---|---|---|---|---|---|---|"]
+    for r in cost:
+        lines.append(f"| {r['p']} | {r['wave']} | {_fmt(r['ratio'])} | "
+                     f"{_fmt(r['duration'])} | {r['sites']} | {r['steps']} | "
+                     f"{_fmt(r['seconds'], 3)} |")
+    lines += ["", f"Total wall time {seconds:.1f} s.", ""]
+    return "\n".join(lines)
+
+
+def _csv(rows: list[dict]) -> str:
+    fields = ["p", "wave", "ratio", "quantity", "method", "measured", "stderr", "spread",
+              "predicted", "rel_error", "valid"]
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore")
+    w.writeheader()
+    for r in rows:
+        if r["quantity"] != "cost":
+            w.writerow(r)
+    return buf.getvalue()
+
+
+def _figure(rows: list[dict], p: float, wave: str) -> bytes:
+    """Edge speeds and lead amplitude against D/d0 for one exponent and wave: the
+    lattice as black dots, each prediction as a line (the vacuum point at the right)."""
+    from matplotlib.figure import Figure
+
+    sel = [r for r in rows if r["p"] == p and r["wave"] == wave and r["quantity"] != "cost"]
+    quantities = [q for q in ("leading", "trailing", "lead_amplitude")
+                  if any(r["quantity"] == q for r in sel)]
+    ratios = sorted({r["ratio"] for r in sel})
+    finite = [r for r in ratios if math.isfinite(r)]
+    vac = 10 * max(finite) if finite else 1.0
+
+    def x(r):
+        return r if math.isfinite(r) else vac
+
+    fig = Figure(figsize=(4.2 * len(quantities), 3.6), layout="constrained")
+    for i, q in enumerate(quantities):
+        ax = fig.add_subplot(1, len(quantities), i + 1)
+        rq = [r for r in sel if r["quantity"] == q]
+        methods = sorted({r["method"] for r in rq})
+        for method in methods:
+            pts = sorted((r for r in rq if r["method"] == method), key=lambda r: r["ratio"])
+            xs = [x(r["ratio"]) for r in pts]
+            ys = [r["predicted"] for r in pts]
+            ax.plot(xs, ys, marker=".", lw=1, label=method)
+        pts = sorted({(r["ratio"], r["measured"]) for r in rq})
+        ax.plot([x(r) for r, _ in pts], [m for _, m in pts], "ko", ms=4, label="lattice")
+        ax.set_xscale("log")
+        ax.set_xlabel("D / d0 (rightmost: d0 = 0)")
+        ax.set_ylabel({"leading": "leading edge speed (sites per unit time)",
+                       "trailing": "trailing edge speed (sites per unit time)",
+                       "lead_amplitude": "lead excursion (strain)"}[q])
+        if i == 0:
+            ax.legend(fontsize=7)
+    fig.suptitle(f"p = {p}, {wave}: lattice (black) and predictions")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    return buf.getvalue()
+
+
+def write_atlas(out, quick: bool = True, workers: int = 1) -> list:
+    """Run the quick (or full) atlas and write ``atlas.md``, ``atlas.csv``,
+    ``atlas.json`` and ``figures/atlas_p<p>_<wave>.png`` into ``out`` (atomically)."""
+    plan = QUICK if quick else FULL
+    clock = time.perf_counter()
+    rows = atlas(plan, workers=workers)
+    seconds = time.perf_counter() - clock
+    files = {"atlas.md": _markdown(rows, plan, seconds), "atlas.csv": _csv(rows),
+             "atlas.json": json.dumps({"plan": plan.name, "seconds": seconds,
+                                       "rows": plain(rows),
+                                       "summary": plain(summary_rows(rows))}, indent=1)}
+    for p in plan.exponents:
+        for wave in ("dsw", "fan"):
+            if any(r["p"] == p and r["wave"] == wave for r in rows):
+                files[f"figures/atlas_p{p:g}_{wave}.png"] = _figure(rows, p, wave)
+    return write_folder(out, files, last=["atlas.json"])

@@ -1,0 +1,323 @@
+r"""Edges of a dispersive shock or a fan, measured in strain records over a time window.
+
+The record is any ``(t, n, strain)``: a lattice run's contacts or a continuum field
+sampled at ``X / eps``.  The wave starts at ``origin`` (the step's position, in the
+units of ``n``) between a state ``left`` behind and ``right`` ahead.
+
+**Dispersive shock** (:func:`measure_dsw`).  In ``z = s (y - right)``, ``s`` the sign
+of ``left - right`` (so that the lead wave is a maximum of ``z`` for a compressive DSW
+at p > 1 and for the decompressive one at p < 1 alike), at every snapshot:
+
+* the *leading edge* is the foremost oscillation maximum above ``level |left - right|``
+  (:func:`compare.dispersive.leading_peaks`, parabola-refined); the *lead amplitude* is
+  its excursion from ``right``;
+* the *trailing edge* is where the oscillation envelope vanishes: the half peak-to-trough
+  heights ``a_j`` of the oscillations, taken from the lead backwards while
+  ``a_j >= band[0] |left - right|``; the line through those with
+  ``a_j <= band[1] |left - right|`` (at least ``TRAIL_POINTS``) is extrapolated to
+  ``a = 0`` (the envelope is nearly linear in ``n / t`` there, so a plain threshold would
+  bias the edge by the threshold over the envelope's slope, while small waves left
+  behind by the start stay below ``band[0]``); the *trailing wavenumber* is ``2 pi``
+  over the mean distance between those maxima;
+* the *plateau* is the median strain between the wall and two wavelengths behind the
+  trailing edge.
+
+Each speed is the slope of a least-squares line through the positions at the times of
+a window ``[f T, T]`` (``T`` the last time): the value is the fit over the first of
+``windows``, ``stderr`` its standard error and ``spread`` the range of the slopes over
+all ``windows`` (a drift as the train forms shows as spread).
+
+**Fan** (:func:`measure_fan`).  In ``z = (y - left) / (right - left)``, the head is the
+foremost crossing of ``1 - threshold`` and the tail the rearmost crossing of
+``threshold`` (linear interpolation between samples), fitted as above; the exact fan's
+crossings of the same levels (:func:`continuum.whitham.fan_profile`) are their
+predictions, and the relative L1 distance of the profile to the exact fan over the fan's
+width is given at every time.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._registry import real
+from .dispersive import leading_peaks
+
+__all__ = ["DSWEdges", "EdgeFit", "FanEdges", "fit_edge", "measure_dsw", "measure_fan",
+           "trailing_edge"]
+
+#: Oscillations fitted to extrapolate the envelope to zero at the trailing edge.
+TRAIL_POINTS = 3
+#: Half peak-to-trough heights (fractions of the jump) whose line gives the trailing
+#: edge: on KdV's exact modulated train the extrapolation from (0.1, 0.3) misses the
+#: harmonic edge by 0.17 % of the train's width.
+BAND = (0.1, 0.3)
+#: Default fit windows: the fraction of the last time where each fit starts.
+WINDOWS = (0.5, 0.4, 0.6)
+
+
+@dataclass(frozen=True)
+class EdgeFit:
+    """A fitted speed: ``value`` over the main window, its ``stderr``, and the ``spread``
+    (max - min) of the slopes over every window."""
+
+    value: float
+    stderr: float
+    spread: float
+
+
+def _line(t: np.ndarray, x: np.ndarray) -> tuple[float, float]:
+    use = np.isfinite(x)
+    t, x = t[use], x[use]
+    if t.size < 2 or np.ptp(t) == 0:
+        return math.nan, math.nan
+    coef, res, *_ = np.polyfit(t, x, 1, full=True)
+    if t.size > 2:
+        sxx = float(np.sum((t - t.mean()) ** 2))
+        resid = x - np.polyval(coef, t)
+        stderr = math.sqrt(float(np.sum(resid ** 2)) / (t.size - 2) / sxx)
+    else:
+        stderr = math.nan
+    return float(coef[0]), stderr
+
+
+def fit_edge(t, position, windows=WINDOWS) -> EdgeFit:
+    """The speed of ``position(t)`` over the windows ``[f T, T]``, ``f`` in ``windows``
+    (module docstring); nan where fewer than two finite positions fall in a window."""
+    t, position = np.asarray(t, float), np.asarray(position, float)
+    windows = tuple(real("windows", f) for f in windows)
+    if not windows or not all(0 <= f < 1 for f in windows):
+        raise ValueError(f"`windows` must be fractions 0 <= f < 1 of the last time, got "
+                         f"{windows!r}")
+    end = float(np.max(t)) if t.size else 0.0
+    fits = [_line(t[t >= f * end], position[t >= f * end]) for f in windows]
+    slopes = np.array([s for s, _ in fits])
+    spread = float(np.ptp(slopes)) if np.all(np.isfinite(slopes)) else math.nan
+    return EdgeFit(value=fits[0][0], stderr=fits[0][1], spread=spread)
+
+
+def _checked(t, n, strain, left, right):
+    t = np.asarray(t, float)
+    n = np.asarray(n, float)
+    strain = np.atleast_2d(np.asarray(strain, float))
+    if strain.shape != (t.size, n.size):
+        raise ValueError(f"`strain` has shape {strain.shape}; expected (len(t), len(n)) = "
+                         f"({t.size}, {n.size})")
+    left, right = real("left", left), real("right", right)
+    if left == right:
+        raise ValueError(f"`left` and `right` must differ, got both {left!r}")
+    return t, n, strain, left, right
+
+
+def _fraction(name: str, value, lo: float = 0.0, hi: float = 1.0) -> float:
+    v = real(name, value)
+    if not lo < v < hi:
+        raise ValueError(f"`{name}` must satisfy {lo} < {name} < {hi}, got {v!r}")
+    return v
+
+
+def _extrema(z: np.ndarray, stop: int) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the local maxima and minima of ``z[:stop + 1]``."""
+    inner = z[1:stop]
+    left, right = z[:stop - 1], z[2:stop + 1]
+    maxima = np.flatnonzero((inner > left) & (inner >= right)) + 1
+    minima = np.flatnonzero((inner < left) & (inner <= right)) + 1
+    return maxima, minima
+
+
+def trailing_edge(z: np.ndarray, n: np.ndarray, lead_index: int, band: tuple[float, float]
+                  ) -> tuple[float, float, float]:
+    """One snapshot's trailing edge (module docstring): ``(position, wavenumber,
+    plateau_end)`` from ``z`` whose lead maximum is at ``lead_index``; nan if fewer than
+    ``TRAIL_POINTS`` oscillations fall in the amplitude ``band``."""
+    maxima, minima = _extrema(z, lead_index)
+    if maxima.size == 0 or minima.size == 0:
+        return math.nan, math.nan, math.nan
+    # each maximum paired with the minimum just behind it
+    behind = np.searchsorted(minima, maxima) - 1
+    ok = behind >= 0
+    maxima, troughs = maxima[ok], minima[behind[ok]]
+    amp = 0.5 * (z[maxima] - z[troughs])
+    keep = 0
+    for a in amp[::-1]:  # from the lead backwards, while the envelope stands
+        if a < band[0]:
+            break
+        keep += 1
+    first = maxima.size - keep
+    sel = np.arange(first, maxima.size)[amp[first:] <= band[1]]
+    if sel.size < TRAIL_POINTS:
+        return math.nan, math.nan, math.nan
+    x = 0.5 * (n[maxima[sel]] + n[troughs[sel]])
+    slope, icpt = np.polyfit(x, amp[sel], 1)
+    pos = min(-icpt / slope, float(x[0])) if slope > 0 else float(x[0])
+    gap = float(np.mean(np.diff(n[maxima[sel]])))
+    k = 2 * math.pi / gap if gap > 0 else math.nan
+    return float(pos), k, float(pos - 2 * gap)
+
+
+@dataclass(frozen=True)
+class DSWEdges:
+    """A measured dispersive shock (module docstring).
+
+    Attributes
+    ----------
+    leading, trailing : EdgeFit
+        Edge speeds, in units of ``n`` per unit time.
+    lead_amplitude : float
+        The lead wave's excursion from ``right`` at the last time (signed).
+    lead_amplitude_spread : float
+        Range of that excursion over the main window (it grows as the train forms).
+    trailing_wavenumber : float
+        Median over the main window (radians per unit of ``n``).
+    plateau : float
+        Median strain behind the train at the last time.
+    t, lead_position, trail_position, lead_excursion : ndarray
+        The per-snapshot measurements (nan where none).
+    window : tuple[float, float]
+        The main window ``(t_from, t_to)``.
+    """
+
+    leading: EdgeFit
+    trailing: EdgeFit
+    lead_amplitude: float
+    lead_amplitude_spread: float
+    trailing_wavenumber: float
+    plateau: float
+    t: np.ndarray
+    lead_position: np.ndarray
+    trail_position: np.ndarray
+    lead_excursion: np.ndarray
+    window: tuple[float, float]
+
+
+def measure_dsw(t, n, strain, left: float, right: float, *, level: float = 0.5,
+                band=BAND, windows=WINDOWS) -> DSWEdges:
+    """Measure the edges of a dispersive shock from ``left`` to ``right``.
+
+    Parameters
+    ----------
+    t : array_like, shape (n_t,)
+    n : array_like, shape (n_c,)
+        Increasing positions (contacts, or ``X / eps``).
+    strain : array_like, shape (n_t, n_c)
+    left, right : float
+        The states behind and ahead.
+    level : float
+        Lead maxima count from ``level |left - right|`` above ``right``, ``0 < level < 2``.
+    band : (float, float)
+        The half peak-to-trough heights, as fractions of ``|left - right|``, whose
+        line is extrapolated to the trailing edge, ``0 < band[0] < band[1] < 1``.
+    windows : sequence of float
+        Fit windows (:func:`fit_edge`).
+    """
+    t, n, strain, left, right = _checked(t, n, strain, left, right)
+    level = _fraction("level", level, 0.0, 2.0)
+    if isinstance(band, str | bytes) or len(band) != 2:
+        raise TypeError(f"`band` must be a pair (lo, hi), got {band!r}")
+    lo, hi = _fraction("band[0]", band[0]), _fraction("band[1]", band[1])
+    if not lo < hi:
+        raise ValueError(f"`band` must satisfy band[0] < band[1], got {band!r}")
+    sign, jump = math.copysign(1.0, left - right), abs(left - right)
+    z = sign * (strain - right)
+    pos, amp, _ = leading_peaks(z, n, level * jump)
+    trail = np.full(t.size, np.nan)
+    wave = trail.copy()
+    plateau_end = trail.copy()
+    for i, zi in enumerate(z):
+        if not np.isfinite(pos[i]):
+            continue
+        lead = int(np.searchsorted(n, pos[i]))
+        lead = min(max(lead, 2), n.size - 2)
+        trail[i], wave[i], plateau_end[i] = trailing_edge(zi, n, lead, (lo * jump, hi * jump))
+    fits = (fit_edge(t, pos, windows), fit_edge(t, trail, windows))
+    t_from = float(windows[0]) * float(np.max(t))
+    main = t >= t_from
+    amps = amp[main & np.isfinite(amp)]
+    plateau = math.nan
+    if np.isfinite(plateau_end[-1]):
+        behind = n < plateau_end[-1]
+        behind[:3] = False  # the wall's first contacts
+        if behind.any():
+            plateau = float(np.median(strain[-1, behind]))
+    waves = wave[main & np.isfinite(wave)]
+    return DSWEdges(
+        leading=fits[0], trailing=fits[1],
+        lead_amplitude=sign * float(amp[-1]) if np.isfinite(amp[-1]) else math.nan,
+        lead_amplitude_spread=float(np.ptp(amps)) if amps.size else math.nan,
+        trailing_wavenumber=float(np.median(waves)) if waves.size else math.nan,
+        plateau=plateau, t=t, lead_position=pos, trail_position=trail,
+        lead_excursion=sign * amp, window=(t_from, float(np.max(t))))
+
+
+@dataclass(frozen=True)
+class FanEdges:
+    """A measured fan (module docstring).
+
+    Attributes
+    ----------
+    head, tail : EdgeFit
+        Speeds of the ``1 - threshold`` and ``threshold`` crossings.
+    head_exact, tail_exact : float
+        The exact fan's speeds of the same crossings.
+    t, l1 : ndarray
+        Times and the relative L1 distance to the exact fan at each (nan at ``t = 0``).
+    threshold : float
+    """
+
+    head: EdgeFit
+    tail: EdgeFit
+    head_exact: float
+    tail_exact: float
+    t: np.ndarray
+    l1: np.ndarray
+    threshold: float
+
+
+def _crossing(n: np.ndarray, z: np.ndarray, value: float, from_front: bool) -> float:
+    """Where ``z`` (rising from 0 behind to 1 ahead) crosses ``value``: the foremost
+    crossing (``from_front``) or the rearmost, linearly interpolated; nan if none."""
+    above = z >= value
+    if from_front:
+        cand = np.flatnonzero(~above[:-1] & above[1:])
+        if cand.size == 0:
+            return math.nan
+        j = int(cand[-1])
+    else:
+        first = np.flatnonzero(above)
+        if first.size == 0 or first[0] == 0:
+            return math.nan
+        j = int(first[0]) - 1
+    z0, z1 = z[j], z[j + 1]
+    frac = (value - z0) / (z1 - z0) if z1 != z0 else 0.5
+    return float(n[j] + frac * (n[j + 1] - n[j]))
+
+
+def measure_fan(t, n, strain, data, origin: float, *, threshold: float = 0.1,
+                windows=WINDOWS) -> FanEdges:
+    """Measure a fan of the step ``data`` (a :class:`continuum.whitham.RiemannData` with
+    ``wave == "fan"``) started at ``origin`` (module docstring)."""
+    from continuum.whitham import fan_profile, sound_speed
+
+    t, n, strain, left, right = _checked(t, n, strain, data.left, data.right)
+    threshold = _fraction("threshold", threshold, 0.0, 0.5)
+    origin = real("origin", origin)
+    z = (strain - left) / (right - left)
+    head = np.array([_crossing(n, zi, 1 - threshold, True) for zi in z])
+    tail = np.array([_crossing(n, zi, threshold, False) for zi in z])
+    y_head = left + (1 - threshold) * (right - left)
+    y_tail = left + threshold * (right - left)
+    head_exact = float(sound_speed(data.p, data.delta0, y_head))
+    tail_exact = float(sound_speed(data.p, data.delta0, y_tail))
+    width = data.c_right - data.c_left
+    l1 = np.full(t.size, np.nan)
+    dn = float(np.mean(np.diff(n)))
+    for i, ti in enumerate(t):
+        if ti > 0:
+            exact = fan_profile(data, (n - origin) / ti)
+            l1[i] = float(np.sum(np.abs(strain[i] - exact)) * dn
+                          / (abs(right - left) * width * ti))
+    return FanEdges(head=fit_edge(t, head, windows), tail=fit_edge(t, tail, windows),
+                    head_exact=head_exact, tail_exact=tail_exact, t=t, l1=l1,
+                    threshold=threshold)
