@@ -71,7 +71,7 @@ from scipy.optimize import brentq
 from ._checks import finite, in_set, positive
 
 __all__ = ["PREDICTIONS", "EdgePrediction", "Prediction", "RiemannData", "fan_profile",
-           "predict", "predict_all", "riemann_data", "sound_speed"]
+           "predict", "predict_all", "riemann_data", "sound_speed", "toda_lattice_edges"]
 
 #: The two wave kinds of a one-wave Riemann problem.
 WAVES = ("dsw", "fan")
@@ -245,8 +245,8 @@ def _solitary_amplitude(data: RiemannData, speed: float) -> float:
     return sign * brentq(gap, lo, hi, xtol=1e-14 * hi, rtol=1e-13)
 
 
-def _discrete_edges(method: str, data: RiemannData, rho: float, c_plus: float,
-                    amplitude: float) -> EdgePrediction:
+def _discrete_edges(method: str, rho: float, c_plus: float, amplitude: float
+                    ) -> EdgePrediction:
     """Leading and trailing edges of a DSW on ``omega = 2 c sin(k/2)`` with
     ``c_-/c_+ = rho`` (Toda and the chain alike)."""
     kt = 4.0 * math.acosh(math.sqrt(rho))
@@ -274,15 +274,36 @@ def kdv_whitham(data: RiemannData) -> EdgePrediction:
                           f"a = (p-1) D / (2 d) = {a:.3g} > 0.5: beyond weak nonlinearity")
 
 
+def toda_lattice_edges(a: float, b: float, left: float, right: float) -> EdgePrediction:
+    """Whitham edges of the Toda lattice ``F(y) = a (e^{b y} - 1)`` for the step
+    ``left > right`` (module docstring, ``toda``): ``c_+ = sqrt(a b e^{b right})``,
+    ``rho = e^{b (left - right) / 2}``.  The lead is the Toda soliton whose speed and
+    amplitude match the conjugate wavenumber at the leading edge."""
+    a, b = positive("a", a), positive("b", b)
+    left, right = finite("left", left), finite("right", right)
+    if not left > right:
+        raise ValueError(f"`left` must exceed `right` (a Toda DSW is compressive), got "
+                         f"left = {left!r}, right = {right!r}")
+    rho = math.exp(b * (left - right) / 2.0)
+    c_plus = math.sqrt(a * b * math.exp(b * right))
+    return _discrete_edges("toda", rho, c_plus, 2.0 / b * math.log(2.0 * rho - 1.0))
+
+
 def toda_whitham(data: RiemannData) -> EdgePrediction:
-    """Toda-lattice Whitham edges through the alpha-FPUT reduction (``toda``)."""
+    """Toda-lattice Whitham edges through the alpha-FPUT reduction (``toda``): the Toda
+    law matching ``F`` to second order about the state ahead (mirrored, ``y -> -y``,
+    for p < 1, whose Toda has ``b < 0``)."""
     bad = _needs_dsw("toda", data)
     if bad:
         return bad
-    b = abs(data.p - 1.0) / (data.delta0 + data.right)
-    rho = math.exp(b * abs(data.jump) / 2.0)
-    amplitude = data.polarity * 2.0 / b * math.log(2.0 * rho - 1.0)
-    return _discrete_edges("toda", data, rho, data.c_right, amplitude)
+    d = data.delta0 + data.right
+    b = abs(data.p - 1.0) / d
+    a = data.c_right ** 2 / b
+    pred = toda_lattice_edges(a, b, abs(data.jump), 0.0)
+    return EdgePrediction(method="toda", leading=pred.leading, trailing=pred.trailing,
+                          lead_amplitude=data.polarity * pred.lead_amplitude,
+                          trailing_wavenumber=pred.trailing_wavenumber, valid=pred.valid,
+                          reason=pred.reason)
 
 
 def fit_chain(data: RiemannData) -> EdgePrediction:
@@ -291,7 +312,7 @@ def fit_chain(data: RiemannData) -> EdgePrediction:
     if bad:
         return bad
     rho = data.c_left / data.c_right
-    pred = _discrete_edges("fit_chain", data, rho, data.c_right, _NAN)
+    pred = _discrete_edges("fit_chain", rho, data.c_right, _NAN)
     return EdgePrediction(method=pred.method, leading=pred.leading, trailing=pred.trailing,
                           lead_amplitude=_solitary_amplitude(data, pred.leading),
                           trailing_wavenumber=pred.trailing_wavenumber, valid=pred.valid,

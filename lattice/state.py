@@ -159,7 +159,7 @@ class State:
         left, right = check.finite("left", left), check.finite("right", right)
         at = check.integer("at", at, 1, chain.n_contacts - 1)
         law = chain.law
-        floor = -getattr(law, "delta0", -np.inf)
+        floor = -law.delta0 if isinstance(law, Hertz) and law.contact_loss else -np.inf
         for name, y in (("left", left), ("right", right)):
             if y < floor:
                 raise ValueError(f"`{name}` = {y!r} is below zero compression; allowed: "

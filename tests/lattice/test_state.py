@@ -139,3 +139,63 @@ def test_state_piston_on_non_fixed_chain_is_rejected_by_simulate():
     state = State.piston(Chain(law=LAW, sites=6), 0.1)
     with pytest.raises(ValueError, match=r"`boundary` = 'periodic' cannot carry a piston"):
         simulate(Chain(law=LAW, sites=6, boundary="periodic"), state, [1.0])
+
+
+# -- Riemann data ----------------------------------------------------------------------
+
+def test_state_riemann_places_the_step_and_moves_the_part_behind():
+    chain = Chain(law=LAW, sites=20, boundary="fixed")
+    state = State.riemann(chain, 0.05, 0.01, at=8)
+    y = state.strain(chain)
+    np.testing.assert_allclose(y[:8], 0.05, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(y[8:], 0.01, rtol=0, atol=1e-15)
+    # V = int_right^left sqrt(F'), in closed form for Hertz
+    q = 1.25
+    v = 2 * math.sqrt(1.5) / 2.5 * ((0.15) ** q - (0.11) ** q)
+    assert state.piston_velocity == pytest.approx(v, rel=1e-14)
+    np.testing.assert_array_equal(state.v[:8], state.piston_velocity)
+    np.testing.assert_array_equal(state.v[8:], 0.0)
+    assert state.kind == "riemann"
+
+
+def test_state_riemann_quadrature_matches_a_closed_form_for_toda():
+    from lattice import Toda
+
+    chain = Chain(law=Toda(a=2.0, b=0.5), sites=10, boundary="fixed")
+    state = State.riemann(chain, 0.4, -0.2, at=5)
+    # int sqrt(a b e^{b s}) ds = 2 sqrt(a b) / b (e^{b y/2}) |_{-0.2}^{0.4}
+    exact = 2 * math.sqrt(1.0) / 0.5 * (math.exp(0.1) - math.exp(-0.05))
+    assert state.piston_velocity == pytest.approx(exact, rel=1e-13)
+
+
+def test_state_riemann_keeps_the_part_behind_uniform_on_a_linear_chain():
+    # The piston moves with the part behind, so the wall sends nothing: beyond the
+    # reach 1.5 c t of the step's signals the contacts stay at `left` (to rounding),
+    # and the step's mass moves right at the sound speed c = 1: sum (y - right) grows
+    # by V t = (left - right) c t.
+    from lattice import Linear
+
+    chain = Chain(law=Linear(k=1.0, delta0=0.5), sites=200, boundary="fixed")
+    state = State.riemann(chain, 0.1, 0.0, at=100)
+    run = simulate(chain, state, [0.0, 40.0], integrator="yoshida6")
+    np.testing.assert_allclose(run.strain[-1, :40], 0.1, rtol=0, atol=1e-12)
+    assert state.piston_velocity == pytest.approx(0.1, rel=1e-14)
+    moved = run.strain[-1].sum() - run.strain[0].sum()
+    assert moved == pytest.approx(0.1 * 40.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"left": 0.1, "right": 0.0, "at": 0}, "`at`"),
+    ({"left": -0.2, "right": 0.0, "at": 5}, "`left`"),
+    ({"left": 0.1, "right": math.nan, "at": 5}, "`right`"),
+])
+def test_state_riemann_refuses_bad_input(kwargs, match):
+    chain = Chain(law=LAW, sites=20, boundary="fixed")
+    with pytest.raises(ValueError, match=match):
+        State.riemann(chain, **kwargs)
+
+
+def test_state_riemann_needs_a_fixed_chain():
+    chain = Chain(law=LAW, sites=20, boundary="periodic")
+    with pytest.raises(ValueError, match="`boundary`"):
+        State.riemann(chain, 0.1, 0.0, at=5)
