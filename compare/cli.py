@@ -112,6 +112,15 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _atlas(args) -> int:
+    from .atlas import write_atlas
+
+    paths = write_atlas(_out(args.out), quick=args.quick, workers=args.workers)
+    print(json.dumps([str(p) for p in paths]) if args.json else
+          f"wrote {len(paths)} files to {args.out}")
+    return 0
+
+
 def _study(args) -> int:
     from . import study_report
     from .studies import converge, work_precision
@@ -185,6 +194,14 @@ def parser() -> argparse.ArgumentParser:
                    help="processes for the sweeps of Figs 3-4 (default: 1, this process)")
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=_reproduce)
+    a = sub.add_parser("atlas", help="the Riemann atlas: the chain's dispersive shocks "
+                       "and fans against every edge prediction")
+    a.add_argument("--quick", action="store_true", help="fewer points, shorter runs")
+    a.add_argument("--out", default="out/atlas", help="output folder (default: out/atlas)")
+    a.add_argument("--workers", type=_positive_int, default=1,
+                   help="processes (default: 1, this process)")
+    a.add_argument("--json", action="store_true")
+    a.set_defaults(func=_atlas)
     s = sub.add_parser("run", help="run a scene (a TOML file or a built-in name)")
     s.add_argument("scene")
     s.add_argument("--out", default="out", help="output folder (default: out)")

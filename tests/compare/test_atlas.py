@@ -1,0 +1,123 @@
+"""The chain's Riemann problems against the theories: the weak-jump limit, a direct
+Toda lattice run against Toda-Whitham, the fan's convergence, and the atlas driver."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from compare.atlas import QUICK, AtlasPlan, AtlasPoint, run_point, summary_rows
+from compare.edges import measure_dsw, measure_fan
+from continuum.whitham import predict, riemann_data, toda_lattice_edges
+from lattice import Chain, Hertz, State, Toda, simulate
+
+
+def _run(law, left, right, duration, speed, at=60, times=None):
+    sites = at + int(1.3 * speed * duration) + 60
+    chain = Chain(law=law, sites=sites, boundary="fixed")
+    state = State.riemann(chain, left, right, at=at)
+    times = np.linspace(0.0, duration, 41) if times is None else times
+    return simulate(chain, state, times), at
+
+
+def test_weak_lattice_dsw_meets_every_theory_within_the_derived_bound():
+    # D/d0 = 0.1 at p = 1.5 (a = 0.025): the theories differ by <= 3 a^2 c_+ (second
+    # order); the lattice's lead is a soliton still growing to 2D, slower than the edge
+    # by at most the KdV soliton-speed deficit c_+ (p-1)(2D - A_min)/(6 d) of its
+    # smallest amplitude in the fit window; the trailing edge lies within its fit's
+    # 3 stderr + window spread.
+    p, d0, D = 1.5, 1 / 1.1, 0.1 / 1.1
+    data = riemann_data(p, d0, D, 0.0)
+    run, _ = _run(Hertz(p=p, delta0=d0), D, 0.0, 1200.0, 1.25)
+    m = measure_dsw(run.t, run.n, run.strain, D, 0.0)
+    c, a = data.c_right, 0.025
+    in_window = run.t >= m.window[0]
+    a_min = np.nanmin(m.lead_excursion[in_window])
+    deficit = c * (p - 1) * (2 * D - a_min) / (6 * d0)
+    for name in ("kdv", "toda", "fit_chain", "fit_longwave"):
+        pred = predict(name, data)
+        slack = 3 * a * a * c + 3 * m.leading.stderr
+        assert pred.leading - deficit - slack <= m.leading.value <= pred.leading + slack
+        tol = 3 * a * a * c + 3 * m.trailing.stderr + m.trailing.spread
+        assert abs(m.trailing.value - pred.trailing) <= tol, (name, m.trailing)
+    assert m.plateau == pytest.approx(D, rel=1e-3)
+
+
+def test_toda_lattice_riemann_run_meets_toda_whitham():
+    # The Toda lattice is integrable and the edges exact: the lead is the Toda soliton
+    # of amplitude A(t) -> 2 ln(2 rho - 1), its speed sinh K / K (cosh K = e^{A/2})
+    # between that of the smallest amplitude in the window and the edge; the trailing
+    # edge within 3 stderr + spread of its fit.
+    jump = 0.8
+    pred = toda_lattice_edges(1.0, 1.0, jump, 0.0)
+    run, _ = _run(Toda(), jump, 0.0, 300.0, pred.leading)
+    m = measure_dsw(run.t, run.n, run.strain, jump, 0.0)
+    a_min = np.nanmin(m.lead_excursion[run.t >= m.window[0]])
+    K = math.acosh(math.exp(a_min / 2))
+    slowest = math.sinh(K) / K
+    slack = 3 * m.leading.stderr
+    assert slowest - slack <= m.leading.value <= pred.leading + slack
+    assert abs(m.trailing.value - pred.trailing) <= 3 * m.trailing.stderr + m.trailing.spread
+    assert m.lead_amplitude <= pred.lead_amplitude * (1 + 1e-3)
+    assert m.lead_amplitude >= 0.9 * pred.lead_amplitude
+
+
+def test_lattice_fan_converges_to_the_exact_fan():
+    # Relative L1 distance over the fan's width N = (c_+ - c_-) t beads: the step's
+    # short waves decay like N^(-1/2) in amplitude over O(N) beads, so the distance
+    # falls at least like N^(-1/2) (the edge layers of width N^(1/3) give N^(-4/3));
+    # the crossings' speeds meet the exact fan's.
+    data = riemann_data(1.5, 0.5, 0.0, 0.5)
+    run, at = _run(Hertz(p=1.5, delta0=0.5), 0.0, 0.5, 800.0, data.c_right,
+                   times=[0.0, 200.0, 400.0, 600.0, 800.0])
+    m = measure_fan(run.t, run.n, run.strain, data, at - 0.5)
+    l1 = m.l1[[1, 2, 4]]  # t = 200, 400, 800: 39, 78, 156 beads
+    orders = np.log2(l1[:-1] / l1[1:])
+    assert np.all(orders >= 0.45), orders
+    assert l1[-1] < 0.1
+    assert m.head.value == pytest.approx(m.head_exact, rel=2e-3)
+    assert m.tail.value == pytest.approx(m.tail_exact, rel=2e-3)
+
+
+def test_run_point_tabulates_every_prediction_and_the_cost():
+    point = AtlasPoint(p=1.5, ratio=1.0, wave="dsw", budget=2e7)
+    rows = run_point(point)
+    cost = [r for r in rows if r["quantity"] == "cost"]
+    assert len(cost) == 1 and cost[0]["sites"] > 0 and cost[0]["seconds"] > 0
+    methods = {r["method"] for r in rows if r["quantity"] == "leading"}
+    assert methods == {"kdv", "toda", "fit_chain", "fit_longwave", "psystem_shock",
+                       "burgers_shock"}
+    for r in rows:
+        if r["quantity"] != "cost" and math.isfinite(r["predicted"]) and r["predicted"]:
+            assert r["rel_error"] == pytest.approx(r["measured"] / r["predicted"] - 1)
+
+
+def test_summary_holds_up_to_the_first_failure():
+    rows = [{"p": 1.5, "wave": "dsw", "method": "kdv", "quantity": "leading", "ratio": r,
+             "rel_error": e} for r, e in ((0.1, 0.001), (1.0, -0.04), (10.0, 0.3),
+                                          (math.inf, 0.01))]
+    (s,) = summary_rows(rows)
+    assert s["within_to_ratio"] == 1.0 and s["worst_error_there"] == pytest.approx(0.04)
+
+
+def test_plan_points_skip_the_vacuum_below_p_1():
+    plan = AtlasPlan(name="t", exponents=(0.5, 1.5), ratios=(1.0, math.inf),
+                     fan_ratios=(math.inf,), budget=1e6)
+    pts = plan.points()
+    assert all(math.isfinite(pt.ratio) for pt in pts if pt.p < 1)
+    assert sum(pt.p > 1 for pt in pts) == 3
+    with pytest.raises(ValueError, match="`wave`"):
+        AtlasPoint(p=1.5, ratio=1.0, wave="shock").data()
+
+
+@pytest.mark.slow
+def test_quick_atlas_writes_its_files(tmp_path, capsys):
+    from compare.cli import main
+
+    assert main(["atlas", "--quick", "--out", str(tmp_path), "--json"]) == 0
+    names = {Path(p).name for p in json.loads(capsys.readouterr().out)}
+    assert {"atlas.md", "atlas.csv", "atlas.json"} <= names
+    assert sum(n.endswith(".png") for n in names) == 2 * len(QUICK.exponents)
+    assert "Where each theory" in (tmp_path / "atlas.md").read_text()
