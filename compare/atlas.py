@@ -16,9 +16,10 @@ at zero compression, where neither the chain's stability limit nor any long-wave
 theory exists.
 
 Run time: each point lasts long enough for the train to hold about ``OSCILLATIONS``
-wavelengths (a fan: ``FAN_BEADS`` beads), capped so that the point's bead-steps stay
-within its budget; the weakest jumps (long, slowly forming trains on long chains) are
-the capped ones and dominate the cost.
+wavelengths and for its lead to cross ``MIN_TRAVEL`` sites (a fan: to span
+``FAN_BEADS`` beads), capped so that the point's bead-steps (sites times the steps of
+the integrator ``simulate`` picks) stay within its budget; the weakest jumps (long,
+slowly forming trains on long chains) are the capped ones and dominate the cost.
 """
 
 from __future__ import annotations
@@ -41,6 +42,8 @@ __all__ = ["FULL", "QUICK", "AtlasPlan", "AtlasPoint", "atlas", "run_point", "su
 
 #: Wavelengths the train should span at the last time, before the budget caps it.
 OSCILLATIONS = 30
+#: Sites the fastest wave should cross at least (strong jumps have short wavelengths).
+MIN_TRAVEL = 400
 #: Beads a fan should span at the last time.
 FAN_BEADS = 300
 #: Snapshots per run (the fits use the last half).
@@ -76,7 +79,7 @@ class AtlasPlan:
 #: The full atlas: D / d0 from 0.01 to 10 and the sonic vacuum, p = 0.5, 1.5, 2.5.
 FULL = AtlasPlan(name="full", exponents=(1.5, 2.5, 0.5),
                  ratios=(0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, math.inf),
-                 fan_ratios=(0.1, 1.0, 10.0, math.inf), budget=1.5e9)
+                 fan_ratios=(0.1, 1.0, 10.0, math.inf), budget=1e9)
 #: The quick atlas: three jumps and the vacuum at p = 1.5, two jumps at p = 0.5.
 QUICK = AtlasPlan(name="quick", exponents=(1.5, 0.5), ratios=(0.1, 1.0, 10.0, math.inf),
                   fan_ratios=(1.0,), budget=1.2e8)
@@ -106,10 +109,21 @@ class AtlasPoint:
         return riemann_data(self.p, d0, left, right)
 
 
+def _default_dt(data) -> float:
+    """The step ``simulate`` will take on this step's states (probed on a short chain)."""
+    from lattice import Auto, Chain, Hertz, State, stability_bound
+
+    chain = Chain(law=Hertz(p=data.p, delta0=data.delta0), sites=64, boundary="fixed")
+    state = State.riemann(chain, data.left, data.right, at=32)
+    integ = Auto().choose(chain)
+    return integ.safety * stability_bound(chain, state, integ)
+
+
 def _layout(point: AtlasPoint, data, preds) -> tuple[float, int, int]:
     """Duration, first contact ahead and sites of ``point``'s run."""
-    fast = [data.c_left, data.c_right] + [e.leading for e in preds.values()]
-    slow = [0.0] + [e.trailing for e in preds.values()]
+    used = [e for e in preds.values() if e.valid]
+    fast = [data.c_left, data.c_right] + [e.leading for e in used]
+    slow = [0.0] + [e.trailing for e in used]
     s_max = 1.25 * max(s for s in fast if math.isfinite(s))
     s_min = min(s for s in slow if math.isfinite(s))
     if data.wave == "dsw":
@@ -118,11 +132,12 @@ def _layout(point: AtlasPoint, data, preds) -> tuple[float, int, int]:
         k = k if math.isfinite(k) else 2.0
         width = max(ref.leading - ref.trailing, 0.05 * s_max)
         duration = OSCILLATIONS * 2 * math.pi / k / width
+        duration = max(duration, MIN_TRAVEL / s_max)
     else:
         duration = FAN_BEADS / (data.c_right - data.c_left)
-    # bead-steps ~ sites * duration / dt with dt ~ 0.3 / c_max: cap at the budget
-    c_top = math.sqrt(data.p)
-    cap = math.sqrt(point.budget * 0.3 / c_top / (s_max - min(s_min, 0.0) * 1.2))
+    # bead-steps = sites * duration / dt, sites ~ span * duration: cap at the budget
+    span = s_max - min(s_min, 0.0) * 1.2
+    cap = math.sqrt(point.budget * _default_dt(data) / span)
     duration = min(duration, cap)
     at = int(math.ceil(max(-s_min, 0.0) * 1.2 * duration)) + 60
     sites = at + int(math.ceil(s_max * duration)) + 60

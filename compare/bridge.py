@@ -39,6 +39,10 @@ def lattice_setup(scene: Scene, plan: Plan):
     if fx["piston"] is not None:
         return chain, State.piston(chain, fx["piston"]["velocity"])
     ini, eps = scene.initial, scene.eps
+    if ini["profile"] == "step":
+        # Riemann data: the part behind moves with the piston at the simple wave's V
+        return chain, State.riemann(chain, ini["a"], ini["right"],
+                                    at=_step_contact(plan.center, eps, chain.n_contacts))
     X = eps * chain.contacts.astype(float)
     profile = initial_profile(scene, plan.center)
     y0, dy0 = profile(X), profile.derivative(X)
@@ -54,12 +58,23 @@ def lattice_setup(scene: Scene, plan: Plan):
     return chain, state
 
 
+def _step_contact(center: float, eps: float, n_contacts: int | None = None) -> int:
+    """The first contact ahead of a step at ``X = center``: ``ceil(center / eps)``."""
+    at = max(int(np.ceil(center / eps - 1e-9)), 1)
+    return at if n_contacts is None else min(at, n_contacts - 2)
+
+
 def initial_profile(scene: Scene, center: float = 0.0):
     """The continuum profile of ``scene``'s ``[initial]`` table, centred at ``center``:
-    ``continuum.Sech`` (``profile = "sech"``) or ``continuum.Front`` (``"front"``)."""
-    from continuum import Front, Sech
+    ``continuum.Sech`` (``profile = "sech"``), ``continuum.Front`` (``"front"``) or
+    ``continuum.Step`` (``"step"``: ``a`` behind, ``right`` ahead, the jump half-way
+    between the lattice's contacts on either side of ``center``)."""
+    from continuum import Front, Sech, Step
 
     ini = scene.initial
+    if ini["profile"] == "step":
+        at = _step_contact(center, scene.eps)
+        return Step(left=ini["a"], right=ini["right"], at=scene.eps * (at - 0.5))
     kind = {"sech": Sech, "front": Front}[ini["profile"]]
     return kind(a=ini["a"], b=ini["b"], center=center)
 

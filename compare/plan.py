@@ -125,7 +125,8 @@ def _max_speed(scene: Scene) -> float:
     """The largest characteristic speed over the pulse's states (``theta a`` floor)."""
     p, d0, a = scene.p, scene.delta0, scene.initial["a"]
     floor = (scene.outputs["theta"] or 1e-3) * a
-    states = np.array([max(floor, 0.0) if d0 == 0 else 0.0, a])
+    states = np.array([max(floor, 0.0) if d0 == 0 else 0.0, a,
+                       scene.initial.get("right", 0.0)])
     with np.errstate(divide="ignore"):
         speeds = math.sqrt(p) * (d0 + states) ** ((p - 1) / 2)
     return float(np.max(speeds[np.isfinite(speeds)]))

@@ -184,8 +184,9 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
     "": {"name": (_string, "scene"), "description": (_string, "")},
     "material": {"p": (_number(0, 50, lo_open=True), 1.5),
                  "delta0": (_number(0, 10), 0.0)},
-    "initial": {"profile": (_choice("sech", "front"), "sech"),
+    "initial": {"profile": (_choice("sech", "front", "step"), "sech"),
                 "a": (_number(0, 10, lo_open=True), 0.01),
+                "right": (_number(0, 10), 0.0),
                 "b": (_number(0, 100, lo_open=True), 0.3),
                 "eps": (_number(0, 10, lo_open=True), 1.0),
                 "direction": (_choice(1, -1), 1),
@@ -309,13 +310,17 @@ class Scene:
         if not fx["contact_loss"] and p != round(p):
             raise SceneError(f"{self.source}: [effects] contact_loss = false needs an integer "
                              f"p (the bonded law), got [material] p = {p!r}")
-        if self.initial["profile"] == "front" and (
+        if self.initial["profile"] in ("front", "step") and (
                 self.initial["direction"] != 1 or self.chain["boundary"] != "fixed"
                 or fx["piston"] or fx["striker"]):
-            raise SceneError(f"{self.source}: [initial] profile = 'front' (a compressed "
-                             "chain behind a right-moving front, its left wall a piston) "
-                             "needs direction = 1, [chain] boundary = 'fixed' and no "
-                             "striker or piston")
+            raise SceneError(f"{self.source}: [initial] profile = "
+                             f"{self.initial['profile']!r} (a strained chain behind a "
+                             "right-moving wave, its left wall a piston) needs direction = "
+                             "1, [chain] boundary = 'fixed' and no striker or piston")
+        if self.initial["profile"] == "step" and self.initial["right"] == self.initial["a"]:
+            raise SceneError(f"{self.source}: [initial] profile = 'step' needs `right` "
+                             f"(the strain ahead) to differ from `a` (the strain behind), "
+                             f"got both {self.initial['a']!r}")
         if fx["piston"] and self.chain["boundary"] != "fixed":
             raise SceneError(f"{self.source}: [effects] piston needs [chain] boundary = "
                              f"'fixed', got {self.chain['boundary']!r}")

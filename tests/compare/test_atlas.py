@@ -121,3 +121,70 @@ def test_quick_atlas_writes_its_files(tmp_path, capsys):
     assert {"atlas.md", "atlas.csv", "atlas.json"} <= names
     assert sum(n.endswith(".png") for n in names) == 2 * len(QUICK.exponents)
     assert "Where each theory" in (tmp_path / "atlas.md").read_text()
+
+
+# --- the Riemann data as a scene profile: the chain and a continuum model, same data ---
+
+STEP = """
+name = "step"
+[material]
+p = 1.5
+delta0 = 0.5
+[initial]
+profile = "step"
+a = 0.5
+right = 0.0
+[solvers.lattice]
+[solvers.psystem_fv]
+[outputs]
+profile_times = [0.0, 100.0, 200.0]
+scores = ["l1"]
+"""
+
+
+def test_step_scene_sets_up_the_chain_and_the_continuum_alike():
+    from compare.bridge import initial_profile, lattice_setup
+    from compare.plan import plan
+    from compare.scene import Scene
+
+    scene = Scene.from_toml(STEP, source="step.toml")
+    pl = plan(scene)
+    chain, state = lattice_setup(scene, pl)
+    data = riemann_data(1.5, 0.5, 0.5, 0.0)
+    assert state.kind == "riemann"
+    assert state.piston_velocity == pytest.approx(data.velocity, rel=1e-14)
+    y = state.strain(chain)
+    at = int(np.argmax(y < 0.25))
+    profile = initial_profile(scene, pl.center)
+    np.testing.assert_array_equal(profile(chain.contacts.astype(float)), y)
+    assert profile.at == at - 0.5
+    # walls beyond the reach of the fastest wave over the run
+    assert chain.sites - at > 1.2 * data.c_left * 200.0
+
+
+@pytest.mark.slow
+def test_step_scene_runs_the_chain_and_a_model_from_the_same_riemann_data():
+    from compare.run import run
+    from compare.scene import Scene
+
+    res = run(Scene.from_toml(STEP, source="step.toml"))
+    data = riemann_data(1.5, 0.5, 0.5, 0.0)
+    lat = res.lattice
+    at = int(np.argmax(lat.strain[0] < 0.25))
+    al = res.aligned["psystem_fv"]
+    np.testing.assert_allclose(al.continuum[0], lat.strain[0], atol=1e-12)
+    # the chain's train leads at the fitted speed, the p-system's shock (its half-jump
+    # crossing) moves at its Lax speed: the same step, two answers
+    m = measure_dsw(lat.t, lat.n, lat.strain, 0.5, 0.0, windows=(0.4,))
+    assert m.leading.value == pytest.approx(predict("fit_longwave", data).leading, rel=0.02)
+    cross = [al.n[np.argmax(y < 0.25)] for y in al.continuum]
+    speed = (cross[-1] - cross[1]) / (al.t[-1] - al.t[1])
+    assert speed == pytest.approx(predict("psystem_shock", data).leading, rel=0.01)
+    assert cross[0] == pytest.approx(at, abs=1)
+
+
+def test_step_scene_refuses_equal_states():
+    from compare.scene import Scene, SceneError
+
+    with pytest.raises(SceneError, match="`right`"):
+        Scene.from_toml(STEP.replace("right = 0.0", "right = 0.5"), source="s.toml")
