@@ -37,8 +37,8 @@ import numpy as np
 from ._io import plain, write_folder
 from .edges import measure_dsw, measure_fan
 
-__all__ = ["FULL", "QUICK", "AtlasPlan", "AtlasPoint", "atlas", "run_point", "summary_rows",
-           "write_atlas"]
+__all__ = ["FULL", "QUICK", "AtlasPlan", "AtlasPoint", "atlas", "compact_tables", "run_point",
+           "summary_rows", "write_atlas"]
 
 #: Wavelengths the train should span at the last time, before the budget caps it.
 OSCILLATIONS = 30
@@ -238,12 +238,51 @@ def _fmt(x, digits=4) -> str:
     return str(x)
 
 
+def compact_tables(rows: list[dict], exponents) -> list[str]:
+    """Markdown lines: per exponent, wave and quantity, one row per ``D/d0`` with the
+    lattice's value (its fit's standard error and window spread) and every method's
+    relative error (in %; parenthesised where the method is outside its range)."""
+    lines: list[str] = []
+    for p in exponents:
+        for wave in ("dsw", "fan"):
+            for q in QUANTITIES:
+                sel = [r for r in rows if r["p"] == p and r["wave"] == wave
+                       and r["quantity"] == q]
+                methods = [m for m in dict.fromkeys(r["method"] for r in sel)
+                           if any(math.isfinite(r["rel_error"]) for r in sel
+                                  if r["method"] == m)]
+                if not methods:
+                    continue
+                lines += [f"p = {p:g}, {wave}, {q.replace('_', ' ')}: lattice value and "
+                          "each method's error (%)", "",
+                          "| D/d0 | lattice | ± | spread | " + " | ".join(methods) + " |",
+                          "|---" * (4 + len(methods)) + "|"]
+                for ratio in sorted({r["ratio"] for r in sel}):
+                    by = {r["method"]: r for r in sel if r["ratio"] == ratio}
+                    first = next(iter(by.values()))
+                    cells = []
+                    for m in methods:
+                        r = by.get(m)
+                        if r is None or not math.isfinite(r["rel_error"]):
+                            cells.append("-")
+                            continue
+                        txt = f"{100 * r['rel_error']:+.2f}"
+                        cells.append(txt if r["valid"] else f"({txt})")
+                    lines.append(f"| {_fmt(ratio)} | {_fmt(first['measured'], 5)} | "
+                                 f"{_fmt(first['stderr'], 2)} | {_fmt(first['spread'], 2)} | "
+                                 + " | ".join(cells) + " |")
+                lines.append("")
+    return lines
+
+
 def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
     lines = [f"# Riemann atlas ({plan.name})", "",
              "Lattice edges against every prediction; `rel` is measured / predicted - 1; "
              "`±` is the fit's standard error, `spread` the range over the fit windows. "
              "`valid` = no marks a theory used outside its stated range. Strains: the "
              "step between compressions d0 and d0 + D = 1.", ""]
+    lines += ["## Summary tables", "", *compact_tables(rows, plan.exponents),
+              "## Every row", ""]
     for p in plan.exponents:
         for wave in ("dsw", "fan"):
             sel = [r for r in rows if r["p"] == p and r["wave"] == wave

@@ -188,3 +188,16 @@ def test_step_scene_refuses_equal_states():
 
     with pytest.raises(SceneError, match="`right`"):
         Scene.from_toml(STEP.replace("right = 0.0", "right = 0.5"), source="s.toml")
+
+
+def test_compact_tables_mark_methods_outside_their_range():
+    from compare.atlas import compact_tables
+
+    base = {"p": 1.5, "wave": "dsw", "quantity": "leading", "measured": 1.2,
+            "stderr": 1e-4, "spread": 2e-4}
+    rows = [{**base, "ratio": 1.0, "method": "kdv", "rel_error": 0.0312, "valid": False},
+            {**base, "ratio": 1.0, "method": "toda", "rel_error": -0.01, "valid": True},
+            {**base, "ratio": 1.0, "method": "fan", "rel_error": math.nan, "valid": False}]
+    text = "\n".join(compact_tables(rows, (1.5,)))
+    assert "| kdv | toda |" in text and "fan" not in text
+    assert "| (+3.12) | -1.00 |" in text
