@@ -50,6 +50,9 @@ FAN_BEADS = 300
 SNAPSHOTS = 41
 #: Relative error within which a theory "holds" in the summary.
 TOLERANCE = 0.05
+#: A measured speed whose standard error plus window spread exceeds this fraction of
+#: the larger sound speed is flagged unreliable (the train did not hold together).
+UNRELIABLE = 0.02
 #: The quantities compared, measured name -> prediction attribute.
 QUANTITIES = {"leading": "leading", "trailing": "trailing",
               "lead_amplitude": "lead_amplitude",
@@ -174,13 +177,20 @@ def run_point(point: AtlasPoint) -> list[dict]:
                     "trailing": (m.tail.value, m.tail.stderr, m.tail.spread)}
         preds = {"fan": _fan_levels(preds["fan"], m)}
         extra = {"l1_last": float(m.l1[-1])}
+    scale = max(data.c_left, data.c_right)
     for q, (value, err, spread) in measured.items():
+        # a speed whose fit scatters by more than UNRELIABLE of the sound speed is kept
+        # in the rows but flagged, and the summary does not count it
+        noise = (0.0 if math.isnan(err) else err) + (0.0 if math.isnan(spread) else spread)
+        reliable = math.isfinite(value) and (q not in ("leading", "trailing")
+                                             or noise <= UNRELIABLE * scale)
         for name, pred in preds.items():
             target = getattr(pred, QUANTITIES[q])
             rel = value / target - 1 if math.isfinite(target) and target != 0 else math.nan
             rows.append({**base, "method": name, "quantity": q, "measured": value,
                          "stderr": err, "spread": spread, "predicted": target,
-                         "rel_error": rel, "valid": bool(pred.valid)})
+                         "rel_error": rel, "valid": bool(pred.valid),
+                         "reliable": bool(reliable)})
     rows.append({**base, "method": "lattice", "quantity": "cost", "duration": duration,
                  "sites": sites, "steps": run.stats.steps, "seconds": wall, **extra})
     return rows
@@ -206,7 +216,8 @@ def atlas(plan: AtlasPlan = QUICK, workers: int = 1) -> list[dict]:
 
 def summary_rows(rows: list[dict], tolerance: float = TOLERANCE) -> list[dict]:
     """Per exponent, wave, method and quantity: the largest ratio up to which every point
-    (from the weakest up) stays within ``tolerance``, and the worst error there."""
+    (from the weakest up) is reliably measured and within ``tolerance``, and the worst
+    error there."""
     keys = sorted({(r["p"], r["wave"], r["method"], r["quantity"]) for r in rows
                    if r["quantity"] != "cost"})
     out = []
@@ -216,7 +227,7 @@ def summary_rows(rows: list[dict], tolerance: float = TOLERANCE) -> list[dict]:
         holds, worst = None, 0.0
         for r in pts:
             e = r["rel_error"]
-            if not (math.isfinite(e) and abs(e) <= tolerance):
+            if not (math.isfinite(e) and abs(e) <= tolerance and r.get("reliable", True)):
                 break
             holds, worst = r["ratio"], max(worst, abs(e))
         if all(not math.isfinite(r["rel_error"]) for r in pts):
@@ -254,7 +265,7 @@ def compact_tables(rows: list[dict], exponents) -> list[str]:
                 if not methods:
                     continue
                 lines += [f"p = {p:g}, {wave}, {q.replace('_', ' ')}: lattice value and "
-                          "each method's error (%)", "",
+                          "each method's error (%; `?`: unreliable fit)", "",
                           "| D/d0 | lattice | ± | spread | " + " | ".join(methods) + " |",
                           "|---" * (4 + len(methods)) + "|"]
                 for ratio in sorted({r["ratio"] for r in sel}):
@@ -268,7 +279,8 @@ def compact_tables(rows: list[dict], exponents) -> list[str]:
                             continue
                         txt = f"{100 * r['rel_error']:+.2f}"
                         cells.append(txt if r["valid"] else f"({txt})")
-                    lines.append(f"| {_fmt(ratio)} | {_fmt(first['measured'], 5)} | "
+                    mark = "" if first.get("reliable", True) else " ?"
+                    lines.append(f"| {_fmt(ratio)} | {_fmt(first['measured'], 5)}{mark} | "
                                  f"{_fmt(first['stderr'], 2)} | {_fmt(first['spread'], 2)} | "
                                  + " | ".join(cells) + " |")
                 lines.append("")
@@ -318,7 +330,7 @@ def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
 
 def _csv(rows: list[dict]) -> str:
     fields = ["p", "wave", "ratio", "quantity", "method", "measured", "stderr", "spread",
-              "predicted", "rel_error", "valid"]
+              "predicted", "rel_error", "valid", "reliable"]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore")
     w.writeheader()

@@ -100,6 +100,9 @@ def test_summary_holds_up_to_the_first_failure():
                                           (math.inf, 0.01))]
     (s,) = summary_rows(rows)
     assert s["within_to_ratio"] == 1.0 and s["worst_error_there"] == pytest.approx(0.04)
+    rows[1]["reliable"] = False  # a scattered fit ends the range too
+    (s,) = summary_rows(rows)
+    assert s["within_to_ratio"] == 0.1
 
 
 def test_plan_points_skip_the_vacuum_below_p_1():
