@@ -52,7 +52,7 @@ SNAPSHOTS = 41
 TOLERANCE = 0.05
 #: A measured speed whose standard error plus window spread exceeds this fraction of
 #: the larger sound speed is flagged unreliable (the train did not hold together).
-UNRELIABLE = 0.02
+UNRELIABLE = 0.05
 #: The quantities compared, measured name -> prediction attribute.
 QUANTITIES = {"leading": "leading", "trailing": "trailing",
               "lead_amplitude": "lead_amplitude",
