@@ -110,6 +110,7 @@ GOOD = {
 NUMBER_RANGES = {("material", "p"): (0, 50, True, False),
                  ("material", "delta0"): (0, 10, False, False),
                  ("initial", "a"): (0, 10, True, False), ("initial", "b"): (0, 100, True, False),
+                 ("initial", "right"): (0, 10, False, False),
                  ("initial", "eps"): (0, 10, True, False),
                  ("effects", "damping"): (0, 100, False, False),
                  ("outputs", "resolution"): (0, 1e6, True, False),
@@ -172,7 +173,7 @@ def bad_value(table: str, key: str):
     if key == "center":
         return st.one_of(NOT_FINITE, st.text(max_size=3), st.booleans())
     if key == "profile":
-        return st.one_of(st.sampled_from(["step", "Sech", "gauss"]), st.integers())
+        return st.one_of(st.sampled_from(["steps", "Sech", "gauss"]), st.integers())
     if key == "boundary":
         return st.one_of(st.sampled_from(["free", "open", "Fixed"]), st.integers())
     if key == "cells_per_site":
