@@ -342,7 +342,8 @@ def _csv(rows: list[dict]) -> str:
 
 def _figure(rows: list[dict], p: float, wave: str) -> bytes:
     """Edge speeds and lead amplitude against D/d0 for one exponent and wave: the
-    lattice as black dots, each prediction as a line (the vacuum point at the right)."""
+    lattice as black dots, each prediction as a line where it is inside its stated
+    range (the vacuum point at the right)."""
     from matplotlib.figure import Figure
 
     sel = [r for r in rows if r["p"] == p and r["wave"] == wave and r["quantity"] != "cost"]
@@ -363,7 +364,7 @@ def _figure(rows: list[dict], p: float, wave: str) -> bytes:
         for method in methods:
             pts = sorted((r for r in rq if r["method"] == method), key=lambda r: r["ratio"])
             xs = [x(r["ratio"]) for r in pts]
-            ys = [r["predicted"] for r in pts]
+            ys = [r["predicted"] if r["valid"] else math.nan for r in pts]
             ax.plot(xs, ys, marker=".", lw=1, label=method)
         pts = sorted({(r["ratio"], r["measured"]) for r in rq})
         ax.plot([x(r) for r, _ in pts], [m for _, m in pts], "ko", ms=4, label="lattice")
@@ -374,7 +375,8 @@ def _figure(rows: list[dict], p: float, wave: str) -> bytes:
                        "lead_amplitude": "lead excursion (strain)"}[q])
         if i == 0:
             ax.legend(fontsize=7)
-    fig.suptitle(f"p = {p}, {wave}: lattice (black) and predictions")
+    fig.suptitle(f"p = {p}, {wave}: lattice (black) and each prediction inside its "
+                 "stated range")
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)
     return buf.getvalue()
