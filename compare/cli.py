@@ -418,6 +418,31 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _add_atlas(sub) -> None:
+    a = _subcommand(sub, "atlas", help="the Riemann atlas: the chain's dispersive shocks "
+                                       "and fans against every edge prediction",
+                    description="Riemann problems on the chain over jump strength and "
+                                "exponent: measured edges against KdV, Toda, DSW fitting "
+                                "and the dispersionless models; atlas.md, .csv, .json and "
+                                "figures in --out.")
+    a.add_argument("--quick", action="store_true", help="fewer points, shorter runs")
+    _add_out(a, default="out/atlas", help="output folder (default: out/atlas)")
+    a.add_argument("--workers", type=_positive_int, default=1,
+                   help="processes (default: 1, this process)")
+    _add_json(a, "the list of files written")
+    _writer_options(a)
+    a.set_defaults(func=_atlas)
+
+
+def _atlas(args) -> int:
+    from .atlas import write_atlas
+
+    with _locked(args):
+        paths = write_atlas(_out(args.out), quick=args.quick, workers=args.workers)
+    _emit(args, [str(p) for p in paths], f"wrote {len(paths)} files to {args.out}")
+    return 0
+
+
 def _add_studies(sub) -> None:
     for name, levels, text in (("converge", 4, "convergence study of a scene's methods"),
                                ("work-precision", 5, "work-precision charts of a scene")):
@@ -674,7 +699,7 @@ def _bench(args) -> int:
 
 # --------------------------------------------------------------------------- entry point
 
-SUBCOMMANDS = (_add_reproduce, _add_run, _add_plot, _add_studies, _add_sweep,
+SUBCOMMANDS = (_add_reproduce, _add_atlas, _add_run, _add_plot, _add_studies, _add_sweep,
                _add_methods, _add_shock_time, _add_demo, _add_bench)
 
 
