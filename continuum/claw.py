@@ -237,6 +237,9 @@ class Clawpack(Solver):
     """
 
     name: ClassVar[str] = "clawpack"
+    contact: ClassVar[str] = "checked"
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic")
+    step_budget: ClassVar[int] = 3_000
     order: ClassVar[float] = 2
     requires: ClassVar[tuple[str, ...]] = ("clawpack",)
     kind: ClassVar[str] = "classic"
@@ -290,6 +293,7 @@ class SharpClaw(Clawpack):
     """
 
     name: ClassVar[str] = "sharpclaw"
+    step_budget: ClassVar[int] = 1_500
     order: ClassVar[float] = 5
     kind: ClassVar[str] = "sharpclaw"
 

@@ -119,6 +119,12 @@ class Characteristics(_Exact):
     """
 
     name: ClassVar[str] = "characteristics"
+    exact: ClassVar[bool] = True
+    before_breaking: ClassVar[bool] = True
+    tvd: ClassVar[bool] = True
+    contact: ClassVar[str] = "kept"
+    cost: ClassVar[str] = "samples"
+    default_cells_per_site: ClassVar[int] = 1
 
     def _check(self, flux, profile, times) -> None:
         if not profile.smooth or flux.convexity == "linear":
@@ -143,6 +149,11 @@ class LaxOleinik(_Exact):
     """
 
     name: ClassVar[str] = "lax_oleinik"
+    exact: ClassVar[bool] = True
+    tvd: ClassVar[bool] = True
+    contact: ClassVar[str] = "kept"
+    cost: ClassVar[str] = "samples"
+    default_cells_per_site: ClassVar[int] = 1
 
     def _point(self, flux, profile, x, t):
         return lax_oleinik(flux, profile, x, t, theta=self.theta)

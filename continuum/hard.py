@@ -39,6 +39,7 @@ from .fv.grid import Grid
 from .profiles import Sech, Step
 from .shock_time import shock_time
 from .solve import SOLVERS, get_solver
+from .solver import Solver
 
 __all__ = [
     "AMPLITUDES", "DELTA0", "FAST", "P", "Case", "Record", "cases", "run_case", "table",
@@ -53,20 +54,19 @@ AMPLITUDES = {"sech": (1e-8, 1e-3, 1.0), "shock": (1e-8, 1.0), "rarefaction": (1
 THETA = 0.1
 B = 0.3
 CELLS = 128
-#: Step budgets of the matrix: a case needing more is refused with IncompleteRunError
-#: (PyClaw's Python Riemann solver costs ~0.3 ms a step, ours ~5 us).
-BUDGET = {"clawpack": 3_000, "sharpclaw": 1_500, "pypde": 200_000, "psystem_clawpack": 3_000,
-          "longwave_pypde": 200_000}
-BUDGET_OWN = 20_000
+#: Step budgets of the matrix, each method's ``step_budget``: a case needing more is
+#: refused with IncompleteRunError (PyClaw's Python Riemann solver costs ~0.3 ms a step,
+#: ours ~5 us). The lists below are read from the methods' capabilities.
+BUDGET = {name: cls.step_budget for name, cls in SOLVERS.items() if cls.cost == "steps"}
+BUDGET_OWN = Solver.step_budget
 EPS = np.finfo(float).eps
-FV = ("godunov", "muscl", "wave_propagation", "clawpack", "sharpclaw", "pypde",
-      "psystem_fv", "psystem_clawpack", "longwave_pypde")
-EXACT = ("characteristics", "lax_oleinik")
+FV = tuple(name for name, cls in SOLVERS.items() if not cls.exact)
+EXACT = tuple(name for name, cls in SOLVERS.items() if cls.exact)
 #: Methods that promise total variation non-increasing and the range of the data kept
 #: (monotone / TVD at their CFL bound; the exact entropy solution).
-TVD = ("godunov", "muscl", "pypde", "lax_oleinik", "characteristics")
+TVD = tuple(name for name, cls in SOLVERS.items() if cls.tvd)
 #: Methods that are not TVD but promise ``delta0 + Y >= 0`` or a ContactLossError.
-CONTACT_OR_ERROR = ("wave_propagation", "clawpack", "sharpclaw")
+CONTACT_OR_ERROR = tuple(name for name, cls in SOLVERS.items() if cls.contact == "checked")
 #: Methods whose results have ``delta0 + Y >= 0`` (rounding aside).
 CONTACT = TVD + CONTACT_OR_ERROR
 #: Typed refusals: the error classes a case may end with.

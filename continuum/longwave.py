@@ -281,6 +281,10 @@ class LongWave(Solver):
     theta: float | None = None
 
     name: ClassVar[str] = "longwave_pypde"
+    model: ClassVar[str] = "long_wave"
+    takes: ClassVar[frozenset[str]] = frozenset({"theta", "eps"})
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic")
+    step_budget: ClassVar[int] = 200_000
     order: ClassVar[float] = 2
     requires: ClassVar[tuple[str, ...]] = ("pde",)
 

@@ -104,6 +104,10 @@ class PyPDE(Solver):
     """
 
     name: ClassVar[str] = "pypde"
+    tvd: ClassVar[bool] = True
+    contact: ClassVar[str] = "kept"
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic")
+    step_budget: ClassVar[int] = 200_000
     order: ClassVar[float] = 1
     requires: ClassVar[tuple[str, ...]] = ("pde",)
 

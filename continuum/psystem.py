@@ -328,6 +328,8 @@ class PSystemFV(_PSystem):
     cfl: float = 0.45
 
     name: ClassVar[str] = "psystem_fv"
+    model: ClassVar[str] = "p_system"
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "wall")
 
     def __post_init__(self) -> None:
         if self.limiter not in LIMITERS:
@@ -477,6 +479,9 @@ class PSystemClawpack(_PSystem):
     cfl: float = 0.9
 
     name: ClassVar[str] = "psystem_clawpack"
+    model: ClassVar[str] = "p_system"
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "wall")
+    step_budget: ClassVar[int] = 3_000
     requires: ClassVar[tuple[str, ...]] = ("clawpack",)
 
     def __post_init__(self) -> None:

@@ -134,12 +134,41 @@ class Solver(ABC):
        :mod:`continuum.errors` on failure; ``values`` says what the strain holds.
 
     :meth:`run` does the rest (input checks, timing, provenance).
+
+    Capabilities: what a method is and needs, declared once on its class and read by
+    every caller (the planner, the runner, the studies, the hard-case matrix); a new
+    method overrides the defaults that do not hold for it.
     """
 
     name: ClassVar[str]
     order: ClassVar[float]
     requires: ClassVar[tuple[str, ...]] = ()
     values: ClassVar[str] = "averages"
+    #: The continuum model it solves: ``"burgers"`` (the scalar reduction),
+    #: ``"p_system"`` (strain and velocity) or ``"long_wave"`` (dispersive).
+    model: ClassVar[str] = "burgers"
+    #: Exact (no discretization error beyond rounding); sampled at the contacts.
+    exact: ClassVar[bool] = False
+    #: Valid only before breaking (refused past the shock time, BreakingError).
+    before_breaking: ClassVar[bool] = False
+    #: Total variation non-increasing and the range of the data kept (TVD/monotone).
+    tvd: ClassVar[bool] = False
+    #: ``delta0 + Y >= 0``: ``"kept"`` (by construction), ``"checked"`` (else a
+    #: ContactLossError) or ``"none"`` (not promised).
+    contact: ClassVar[str] = "none"
+    #: The values of its ``boundary`` option (empty: no boundary, a whole-line solution).
+    boundaries: ClassVar[tuple[str, ...]] = ()
+    #: Scene quantities it takes as options: ``"theta"`` (the speed floor, every
+    #: method) and ``"eps"`` (the dispersive length of a long-wave model).
+    takes: ClassVar[frozenset[str]] = frozenset({"theta"})
+    #: Cost model: ``"samples"`` (cells x times, no time stepping) or ``"steps"``
+    #: (cells x time steps, the steps set by the CFL bound).
+    cost: ClassVar[str] = "steps"
+    #: Time steps allowed in the hard-case matrix before an IncompleteRunError.
+    step_budget: ClassVar[int] = 20_000
+    #: Cells per lattice contact in a scene unless ``cells_per_site`` is given (1 puts
+    #: the cell centres on the contacts: point values, no interpolation).
+    default_cells_per_site: ClassVar[int] = 4
 
     @abstractmethod
     def _solve(self, flux, profile: Profile, grid, times: np.ndarray) -> Outcome: ...

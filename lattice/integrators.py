@@ -31,6 +31,7 @@ from functools import cache
 import numpy as np
 
 from . import _validate as check
+from .chain import BOUNDARIES
 
 __all__ = [
     "INTEGRATORS",
@@ -53,7 +54,14 @@ class Integrator:
     name = "integrator"
     order = 0
     symplectic = False
+    #: Capabilities, read by the planner and the hard-case matrix: a fixed step
+    #: (``dt``, resolved by the planner) or an adaptive one; never exact (a time
+    #: discretization error of ``order``); every chain boundary; the cost model, force
+    #: evaluations a step (``stages``) times the steps.
     fixed_step = False
+    exact = False
+    boundaries = tuple(BOUNDARIES)
+    cost = "steps"
 
     def describe(self) -> dict:
         opts = {k: getattr(self, k) for k in self.__dataclass_fields__}

@@ -348,6 +348,9 @@ class Godunov(FiniteVolume):
     """
 
     name: ClassVar[str] = "godunov"
+    tvd: ClassVar[bool] = True
+    contact: ClassVar[str] = "kept"
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "inflow")
     order: ClassVar[float] = 1
     ghosts: ClassVar[int] = 1
 
@@ -403,6 +406,9 @@ class Muscl(FiniteVolume):
     cfl: float = 0.45
 
     name: ClassVar[str] = "muscl"
+    tvd: ClassVar[bool] = True
+    contact: ClassVar[str] = "kept"
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "inflow")
     order: ClassVar[float] = 2
     ghosts: ClassVar[int] = 2
 
@@ -474,6 +480,8 @@ class WavePropagation(Godunov):
     """
 
     name: ClassVar[str] = "wave_propagation"
+    tvd: ClassVar[bool] = False
+    contact: ClassVar[str] = "checked"
     order: ClassVar[float] = 2
     ghosts: ClassVar[int] = 2
 
