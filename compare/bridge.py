@@ -2,56 +2,64 @@ r"""The bridge between the continuum and the chain: one scene, two set-ups.
 
 Coordinates: :math:`X = \varepsilon n`, :math:`T = \varepsilon t`.  The lattice starts
 from the continuum profile, :math:`y_n(0) = Y_0(\varepsilon n)`, moving in the scene's
-direction:
+direction as the simple wave (:meth:`lattice.State.simple_wave`):
 
 .. math::
 
     \dot y_n(0) = -d\,\varepsilon\,\phi(Y_0)\,Y_0'(\varepsilon n),
-    \qquad \phi(Y) = \sqrt{p}\,(\delta_0 + Y)^{(p-1)/2},\ d = \pm 1 .
+    \qquad \phi(Y) = \sqrt{F'(Y)} = \sqrt{p}\,(\delta_0 + Y)^{(p-1)/2},\ d = \pm 1 .
 
-Only plain numbers cross between the packages (DESIGN.md's dependency rule).
+Only plain numbers cross between the packages (the dependency rule, docs/design.md).
+The planner (:func:`compare.plan.plan`) is the only caller: it reads the scene and
+passes what it resolved (sites, centre); this module imports nothing of ``compare``
+but the scene's error type, so the direction is one-way, plan -> bridge.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .plan import Plan
-from .scene import Scene, SceneError
+from .scene import Scene
 
-__all__ = ["continuum_setup", "initial_profile", "lattice_setup"]
+__all__ = ["build_chain", "continuum_flux", "contact_grid", "initial_profile",
+           "initial_state"]
 
 
-def lattice_setup(scene: Scene, plan: Plan):
-    """The chain and its initial state for ``scene`` (``plan`` fixes sites and centre)."""
-    from lattice import Chain, Hertz, State
+def build_chain(scene: Scene, sites: int):
+    """The chain of ``scene`` with ``sites`` beads (law, boundary, masses, damping)."""
+    from lattice import Chain, Hertz
 
     fx = scene.effects
     masses = None
     if fx["masses"] is not None:
-        pattern = np.array(fx["masses"])
-        masses = np.resize(pattern, plan.sites)
-    chain = Chain(law=Hertz(p=scene.p, delta0=scene.delta0, contact_loss=fx["contact_loss"]),
-                  sites=plan.sites, boundary=scene.chain["boundary"], masses=masses,
-                  damping=fx["damping"])
+        masses = np.resize(np.array(fx["masses"]), sites)
+    return Chain(law=Hertz(p=scene.p, delta0=scene.delta0, contact_loss=fx["contact_loss"]),
+                 sites=sites, boundary=scene.chain["boundary"], masses=masses,
+                 damping=fx["damping"])
+
+
+def initial_state(scene: Scene, chain, center: float):
+    """The chain's state at ``t = 0``: the striker, the piston, or the ``[initial]``
+    profile centred at ``center`` moving as the simple wave."""
+    from lattice import State
+
+    fx = scene.effects
     if fx["striker"] is not None:
-        return chain, State.striker(chain, fx["striker"]["velocity"], fx["striker"]["bead"])
+        return State.striker(chain, fx["striker"]["velocity"], fx["striker"]["bead"])
     if fx["piston"] is not None:
-        return chain, State.piston(chain, fx["piston"]["velocity"])
+        return State.piston(chain, fx["piston"]["velocity"])
     ini, eps = scene.initial, scene.eps
     X = eps * chain.contacts.astype(float)
-    profile = initial_profile(scene, plan.center)
-    y0, dy0 = profile(X), profile.derivative(X)
-    phi = np.sqrt(scene.p) * (scene.delta0 + y0) ** ((scene.p - 1) / 2)
-    rate = -ini["direction"] * eps * phi * dy0
-    state = State.from_strain(chain, y0, rate)
+    profile = initial_profile(scene, center)
+    state = State.simple_wave(chain, profile(X), profile.derivative(X), eps=eps,
+                              direction=ini["direction"])
     if ini["profile"] == "front":
         # the compressed part moves at the simple wave's V = int_0^a phi, the chain ahead
         # is at rest, and the left wall moves with the part behind it: a piston at V
         speed = -float(state.v[-1])
         state = State(u=state.u, v=state.v + speed, walls=state.walls,
                       piston_velocity=speed, kind="front")
-    return chain, state
+    return state
 
 
 def initial_profile(scene: Scene, center: float = 0.0):
@@ -64,18 +72,18 @@ def initial_profile(scene: Scene, center: float = 0.0):
     return kind(a=ini["a"], b=ini["b"], center=center)
 
 
-def continuum_setup(scene: Scene, plan: Plan, n_contacts: int, first_contact: int):
-    """Flux, profile and grid covering the chain's contacts ``X = eps n``."""
+def continuum_flux(scene: Scene):
+    """The signed flux of ``scene`` (p, delta0, direction)."""
     from continuum import Flux
+
+    return Flux(p=scene.p, delta0=scene.delta0, direction=scene.initial["direction"])
+
+
+def contact_grid(contacts: np.ndarray, eps: float, cells_per_site: int):
+    """Cells covering the contacts ``X = eps n``, ``cells_per_site`` per contact (with
+    1 the cell centres sit on the contacts)."""
     from continuum.fv import Grid
 
-    if scene.effects["striker"] is not None or scene.effects["piston"] is not None:
-        raise SceneError(f"{scene.source}: continuum methods start from the [initial] "
-                         "profile; a striker or piston scene compares no continuum")
-    ini, eps = scene.initial, scene.eps
-    flux = Flux(p=scene.p, delta0=scene.delta0, direction=ini["direction"])
-    profile = initial_profile(scene, plan.center)
-    lo = eps * (first_contact - 0.5)
-    hi = eps * (first_contact + n_contacts - 0.5)
-    return flux, profile, lambda cells_per_site: Grid(
-        x_min=lo, x_max=hi, cells=cells_per_site * n_contacts)
+    first, n = int(contacts[0]), int(contacts.size)
+    return Grid(x_min=eps * (first - 0.5), x_max=eps * (first + n - 0.5),
+                cells=cells_per_site * n)

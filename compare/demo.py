@@ -19,21 +19,21 @@ import numpy as np
 from lattice import simulate
 
 from ._io import atomic_path, versions
-from .bridge import lattice_setup
 from .plan import plan
 
 P, A, B, EPS = 1.5, 0.01, 0.3, 1.0
 PRECOMPRESSIONS = (0.0, 0.001, 0.01)
 
 
-def _scene(d0: float, sites: int):
-    """The demo's runs as scenes: the bridge builds the chain and the moving pulse."""
+def _scene(d0: float, sites: int, t_end: float):
+    """The demo's runs as scenes: the planner builds the chain and the moving pulse."""
     from .scene import Scene
 
     return Scene.from_dict({
         "name": f"demo_d0={d0:g}", "material": {"p": P, "delta0": d0},
         "initial": {"a": A, "b": B, "eps": EPS, "center": sites / 5 * EPS},
-        "chain": {"sites": sites}, "outputs": {"shock_time": "predicted"},
+        "chain": {"sites": sites},
+        "outputs": {"shock_time": "predicted", "profile_times": [t_end]},
     }, source="compare.demo")
 
 
@@ -49,8 +49,8 @@ def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
                              constrained_layout=True)
     datasets = {}
     for ax, d0 in zip(axes, tqdm(PRECOMPRESSIONS, desc="demo runs"), strict=True):
-        pl = plan(_scene(d0, sites))
-        chain, state = lattice_setup(pl.scene, pl)
+        pl = plan(_scene(d0, sites, t_end))
+        chain, state = pl.chain, pl.state
         result = simulate(chain, state, [t_end], record=record)
         ts = pl.t_s
         mesh = ax.pcolormesh(result.n, result.record_t, result.record_strain, shading="auto",

@@ -1,44 +1,135 @@
-"""From a scene to the minimal set of runs its outputs need.
+"""From a scene to the complete, resolved work: :func:`plan` reads the scene once.
+
+The plan is the minimal set of runs the scene's outputs need, every value resolved:
 
 * the predicted shock time (microseconds) when any output or time needs it;
 * the lattice only for profiles, the space-time record, the numerical shock time or
   scores, integrated only to the last time needed; when the numerical shock time is all
-  that is asked, the run stops once every detector has tripped;
-* each named continuum method only at the profile times it can reach (characteristics
-  stop at the predicted shock time);
-* scores only for the pairs (lattice, method) at their common times.
+  that is asked, the run stops once every detector has tripped.  The plan holds the
+  chain, the initial state of every sub-bead phase, the times, the integrator actually
+  used (``"auto"`` resolved) and its step;
+* each named continuum method only at the profile times it can reach (a method valid
+  only before breaking stops at the predicted shock time), with its flux, its profile
+  (one per phase), its grid and every option resolved (``theta``, ``eps``, the
+  defaults of the method);
+* scores only for the pairs (lattice, method) at their common times, over ``phases``
+  sub-bead shifts of the initial pulse (``[outputs] phases``, docs/scores.md).
 
-``hertzshock run SCENE --dry-run`` prints :meth:`Plan.describe`.
+Execution (:func:`compare.run.execute`) reads only the plan; :meth:`Plan.to_toml` is the
+resolved scene written beside every report, and running it again gives the same plan.
+Whatever the planner refuses, ``hertzshock run SCENE --dry-run`` (which prints
+:meth:`Plan.describe`) refuses with the same message.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from .bridge import build_chain, contact_grid, continuum_flux, initial_profile, initial_state
 from .scene import Scene, SceneError
 
-__all__ = ["Plan", "plan"]
+__all__ = ["ContinuumJob", "LatticeJob", "Plan", "plan"]
 
 #: How far past the predicted shock time a shock-time-only run may go before giving up.
 SHOCK_SEARCH_FACTOR = 3.0
 #: Pulse half-width, in units of 1/b, kept clear of a wall at t = 0.
 TAIL_WIDTHS = 25.0
+#: Most samples of a space-time record (the interval is widened beyond).
+MAX_RECORD = 4000
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(frozen=True, kw_only=True, eq=False)
+class LatticeJob:
+    """The lattice runs of a plan, resolved.
+
+    Attributes
+    ----------
+    chain : lattice.Chain
+    states : tuple of lattice.State
+        One initial state per sub-bead phase; ``states[0]`` is the stated centre's.
+    times : tuple of float
+        Snapshot times of the phase-0 run (its last is ``end``).
+    phase_times : tuple of float
+        Snapshot times of the other phases (the scored times).
+    end : float
+        Last time integrated to (an upper bound when ``stop_at_shock``).
+    integrator : str
+        The method actually used (never ``"auto"``).
+    dt : float or None
+        Its step (None for an adaptive method).
+    record : float or None
+        Interval of the space-time record (phase 0 only).
+    stop_at_shock : bool
+        End the phase-0 run once every detector has tripped.
+    detectors : tuple of str
+        The shock detectors watched (phase 0).
+    """
+
+    chain: Any
+    states: tuple
+    times: tuple
+    phase_times: tuple = ()
+    end: float
+    integrator: str
+    dt: float | None
+    record: float | None = None
+    stop_at_shock: bool = False
+    detectors: tuple = ()
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class ContinuumJob:
+    """One continuum method of a plan, resolved.
+
+    Attributes
+    ----------
+    method : str
+    flux : continuum.Flux
+    profiles : tuple of continuum.Profile
+        The initial profile of each sub-bead phase (``profiles[0]``: the stated centre).
+    grid : continuum.fv.Grid
+    times : tuple of float
+        Continuum times ``T = eps t``.
+    options : dict
+        Every option of the method, defaults included (``theta``, ``eps``, ...).
+    cells_per_site : int
+    """
+
+    method: str
+    flux: Any
+    profiles: tuple
+    grid: Any
+    times: tuple
+    options: dict
+    cells_per_site: int
+
+    def solver(self):
+        """The configured solver."""
+        from continuum.solve import get_solver
+
+        return get_solver(self.method, **self.options)
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
 class Plan:
-    """The runs of a scene.
+    """The resolved runs of a scene (see the module docstring).
 
     Attributes
     ----------
     scene : Scene
+        The resolved scene: every value that determines the result explicit (sites,
+        centre, integrator and dt actually used, cells, every method option, phases).
     prediction : bool
         Compute the predicted shock time.
     t_s : float or None
-        The predicted shock time in lattice units (filled by :func:`plan`).
+        The predicted shock time in lattice units.
+    degenerate, reason
+        Whether the prediction is degenerate, and why.
     lattice : bool
         Run the chain.
     lattice_end : float
@@ -52,12 +143,22 @@ class Plan:
     continuum : dict
         Method -> continuum times ``T = eps t`` it is run at.
     skipped : dict
-        Method -> lattice times left out, with the reason.
+        Method -> (lattice times left out, the reason).
     scores : tuple of str
     sites : int
         Beads of the chain (resolved from ``"auto"``).
     center : float
-        Pulse centre ``X``.
+        Pulse centre ``X`` (resolved when automatic).
+    phases : int
+        Sub-bead phases scored (1 when no score is asked).
+    shifts : tuple of float
+        The phases' shifts of the centre, in beads (``shifts[0] = 0``).
+    lattice_job : LatticeJob or None
+    jobs : dict
+        Method -> :class:`ContinuumJob`.
+    caveats : tuple of str
+        Physics the continuum does not model, and phase dependence, stated in the
+        report's first lines and in ``scores.json``.
     """
 
     scene: Scene
@@ -75,6 +176,30 @@ class Plan:
     scores: tuple = ()
     sites: int = 0
     center: float = 0.0
+    phases: int = 1
+    shifts: tuple = (0.0,)
+    lattice_job: LatticeJob | None = None
+    jobs: dict = field(default_factory=dict)
+    caveats: tuple = ()
+
+    @property
+    def eps(self) -> float:
+        return self.scene.eps
+
+    @property
+    def amplitude(self) -> float:
+        """The pulse amplitude ``a`` (the scores' scale)."""
+        return self.scene.initial["a"]
+
+    @property
+    def chain(self):
+        """The chain (None when the lattice is not run)."""
+        return None if self.lattice_job is None else self.lattice_job.chain
+
+    @property
+    def state(self):
+        """The initial state at the stated centre (None when the lattice is not run)."""
+        return None if self.lattice_job is None else self.lattice_job.states[0]
 
     @property
     def runs(self) -> list[str]:
@@ -83,59 +208,205 @@ class Plan:
         out += ["lattice"] if self.lattice else []
         return out + list(self.continuum)
 
+    def to_toml(self) -> str:
+        """The resolved scene as TOML: running it again gives this plan."""
+        return self.scene.to_toml()
+
+    def computed(self) -> list[tuple[str, str]]:
+        """The values that determine the result, as (what, value) rows: the report's
+        "how this was computed" table."""
+        rows = []
+        job = self.lattice_job
+        if job is not None:
+            dt = "adaptive" if job.dt is None else f"{job.dt:.6g}"
+            rows += [("lattice", f"{self.sites} beads, {job.chain.boundary} ends"),
+                     ("centre X", f"{self.center:.6g}"),
+                     ("integrator", f"{job.integrator}, dt = {dt}")]
+            if job.record is not None:
+                rows.append(("space-time record", f"every {job.record:g}"))
+        if self.jobs:
+            rows.append(("phases", f"{self.phases} (shifts of the centre: "
+                         + ", ".join(f"{s:g}" for s in self.shifts) + " bead)"))
+        for method, cj in self.jobs.items():
+            opts = {k: v for k, v in cj.options.items() if v is not None
+                    and k in ("cfl", "limiter", "time_stepping", "scheme", "scheme_order",
+                              "theta", "eps", "sample", "form", "riemann", "boundary")}
+            rows.append((method, f"{cj.grid.cells} cells ({cj.cells_per_site} per site), "
+                         + ", ".join(f"{k} = {v}" for k, v in opts.items())))
+        return rows
+
     def describe(self) -> list[str]:
         """One line per planned run."""
         s = self.scene
         lines = [f"scene {s.name!r} ({s.source}): p = {s.p:g}, d0 = {s.delta0:g}, "
                  f"eps = {s.eps:g}"]
+        lines += [f"caveat: {c}" for c in self.caveats]
         if self.prediction:
             deg = f" (degenerate: {self.reason})" if self.degenerate else ""
             lines.append(f"predicted shock time: t_s = {self.t_s:.6g}{deg}")
-        if self.lattice:
+        job = self.lattice_job
+        if job is not None:
             what = [f"{len(self.snapshot_times)} snapshots"] if self.snapshot_times else []
             what += [f"space-time record every {self.record:g}"] if self.record else []
-            stop = (" stopping once every detector tripped" if self.stop_at_shock else "")
-            lines.append(f"lattice: {self.sites} beads, {s.chain['boundary']} ends, "
-                         f"integrator {s.solvers.get('lattice', {}).get('integrator', 'auto')}"
-                         f", t up to {self.lattice_end:.6g}{stop}; " + ", ".join(what))
+            stop = " stopping once every detector tripped" if self.stop_at_shock else ""
+            dt = "adaptive step" if job.dt is None else f"dt = {job.dt:.6g}"
+            lines.append(f"lattice: {self.sites} beads, {job.chain.boundary} ends, centre "
+                         f"X = {self.center:.6g}, integrator {job.integrator} ({dt}), t up "
+                         f"to {self.lattice_end:.6g}{stop}; " + ", ".join(what))
+            if self.phases > 1:
+                lines.append(f"lattice: {self.phases - 1} more runs at sub-bead shifts "
+                             + ", ".join(f"{x:g}" for x in self.shifts[1:])
+                             + " of the centre, for the scores' spread")
         else:
             lines.append("lattice: not run (no output needs it)")
         for method, times in self.continuum.items():
-            lines.append(f"continuum {method}: T = {', '.join(f'{x:.4g}' for x in times)}")
+            cj = self.jobs[method]
+            lines.append(f"continuum {method}: {cj.grid.cells} cells, T = "
+                         f"{', '.join(f'{x:.4g}' for x in times)}")
         for method, (times, why) in self.skipped.items():
             at = f"skips t = {', '.join(f'{x:.4g}' for x in times)}" if times else "not run"
             lines.append(f"continuum {method}: {at} ({why})")
         if self.scores:
-            lines.append(f"scores: {', '.join(self.scores)} for every method at common times")
+            spread = (f"median and [min, max] over {self.phases} phases" if self.phases > 1
+                      else "one phase")
+            lines.append(f"scores: {', '.join(self.scores)} for every method at common "
+                         f"times ({spread})")
         return lines
 
 
 def _predict(scene: Scene):
-    from continuum import Flux, shock_time
+    from continuum import shock_time
 
-    from .bridge import initial_profile
-
-    ini = scene.initial
-    pred = shock_time(Flux(p=scene.p, delta0=scene.delta0, direction=ini["direction"]),
-                      initial_profile(scene), theta=scene.outputs["theta"])
+    pred = shock_time(continuum_flux(scene), initial_profile(scene),
+                      theta=scene.outputs["theta"])
     return pred.time / scene.eps, pred.degenerate, pred.reason
 
 
 def _max_speed(scene: Scene) -> float:
     """The largest characteristic speed over the pulse's states (``theta a`` floor)."""
-    p, d0, a = scene.p, scene.delta0, scene.initial["a"]
+    d0, a = scene.delta0, scene.initial["a"]
     floor = (scene.outputs["theta"] or 1e-3) * a
     states = np.array([max(floor, 0.0) if d0 == 0 else 0.0, a])
     with np.errstate(divide="ignore"):
-        speeds = math.sqrt(p) * (d0 + states) ** ((p - 1) / 2)
+        speeds = continuum_flux(scene).phi(states)
     return float(np.max(speeds[np.isfinite(speeds)]))
 
 
-def plan(scene: Scene) -> Plan:
-    """The minimal runs that ``scene``'s outputs need (see the module docstring)."""
+def _refusals(scene: Scene) -> None:
+    """What no run of ``scene`` can do: refused here, before any work, for run and
+    dry run alike."""
     if scene.is_sweep:
         raise SceneError(f"{scene.source}: a sweep scene is planned point by point: "
                          "use scene.points()")
+    fx = scene.effects
+    if scene.continuum_methods and (fx["striker"] is not None or fx["piston"] is not None):
+        raise SceneError(f"{scene.source}: continuum methods start from the [initial] "
+                         "profile; a striker or piston scene compares no continuum")
+
+
+def _caveats(scene: Scene, compared: bool, scored: bool, phases: int) -> tuple:
+    """Physics of the chain that the continuum does not model (when a continuum result,
+    the prediction included, is set beside the chain), and phase dependence."""
+    out, fx = [], scene.effects
+    if compared:
+        if fx["damping"]:
+            out.append(f"the chain is damped (damping = {fx['damping']:g}); the continuum "
+                       "models no damping, so the comparison measures the damping too")
+        if fx["masses"] is not None and len(set(fx["masses"])) > 1:
+            pattern = ", ".join(f"{m:g}" for m in fx["masses"])
+            out.append(f"the chain's masses alternate ({pattern}); the continuum models a "
+                       "monatomic chain of unit mass")
+        elif fx["masses"] is not None and fx["masses"][0] != 1.0:
+            out.append(f"the chain's beads have mass {fx['masses'][0]:g}; the continuum "
+                       "models unit masses (its time scale differs)")
+        if not fx["contact_loss"]:
+            out.append("the chain's contacts are bonded (contact_loss = false); the "
+                       "continuum's law is the Hertzian one, which differs where "
+                       "delta0 + y < 0")
+    if scored and phases == 1:
+        out.append("phases = 1: every lattice-continuum score depends on the sub-bead "
+                   "phase of the initial pulse (set [outputs] phases > 1 for its spread)")
+    return tuple(out)
+
+
+def _lattice_job(scene: Scene, sites: int, center: float, shifts: tuple, times: tuple,
+                 phase_times: tuple, end: float, record, stop_at_shock: bool) -> LatticeJob:
+    from lattice import resolve_step
+
+    chain = build_chain(scene, sites)
+    states = tuple(initial_state(scene, chain, center + scene.eps * s) for s in shifts)
+    opts = scene.solvers.get("lattice", {"integrator": "auto", "dt": None})
+    try:
+        integ, dt = resolve_step(chain, states[0], opts["integrator"], opts["dt"])
+        for state in states[1:] if dt is not None else ():  # the phases share the step
+            resolve_step(chain, state, integ.name, dt)
+    except ValueError as exc:
+        raise SceneError(f"{scene.source}: [solvers.lattice] {exc}") from None
+    detectors = tuple(scene.outputs["detectors"]) if scene.outputs["shock_time"] is True else ()
+    run_times = list(times) or [end]
+    if run_times[-1] < end:
+        run_times.append(end)
+    return LatticeJob(chain=chain, states=states, times=tuple(run_times),
+                      phase_times=phase_times, end=end, integrator=integ.name, dt=dt,
+                      record=record, stop_at_shock=stop_at_shock, detectors=detectors)
+
+
+def _continuum_job(scene: Scene, method: str, times: tuple, centers: tuple,
+                   contacts) -> ContinuumJob:
+    from continuum.solve import SOLVERS, get_solver
+    from continuum.solver import floored_flux
+
+    cls = SOLVERS[method]
+    opts = dict(scene.solvers[method])
+    per_site = opts.pop("cells_per_site") or cls.default_cells_per_site
+    if cls.exact:  # point values at the cell centres, which sit on the contacts
+        opts.setdefault("sample", "centers")
+    # the infinite speed at Y = 0 (p < 1, d0 = 0): every method that takes the floor
+    # gets the scene's theta (without it they refuse, UnboundedSpeedError)
+    if (scene.outputs["theta"] and scene.delta0 == 0 and scene.p < 1
+            and "theta" in cls.takes):
+        opts.setdefault("theta", scene.outputs["theta"])
+    if "eps" in cls.takes:  # a dispersive model's length scale is the scene's eps
+        opts.setdefault("eps", scene.eps)
+    solver = get_solver(method, **opts)
+    flux = continuum_flux(scene)
+    profiles = tuple(initial_profile(scene, c) for c in centers)
+    try:  # the floor rule every method applies, checked before any run
+        floored_flux(flux, profiles[0], solver.options().get("theta"), method)
+    except ValueError as exc:
+        raise SceneError(f"{scene.source}: [solvers.{method}] {exc}") from None
+    return ContinuumJob(method=method, flux=flux, profiles=profiles,
+                        grid=contact_grid(contacts, scene.eps, per_site), times=times,
+                        options=solver.options(), cells_per_site=per_site)
+
+
+def _resolved(scene: Scene, sites, center, lattice_job, jobs) -> Scene:
+    """``scene`` with every value that determines the result made explicit."""
+    changes = {"outputs.phases": scene.outputs["phases"]}
+    if lattice_job is not None:
+        changes.update({"chain.sites": sites, "solvers.lattice.integrator":
+                        lattice_job.integrator, "solvers.lattice.dt": lattice_job.dt})
+        if scene.effects["striker"] is None and scene.effects["piston"] is None:
+            changes["initial.center"] = center
+    for method, cj in jobs.items():
+        changes[f"solvers.{method}.cells_per_site"] = cj.cells_per_site
+        changes.update({f"solvers.{method}.{k}": v for k, v in cj.options.items()
+                        if v is not None})
+    resolved = scene.replace(**changes)
+    return dataclasses.replace(resolved, source=scene.source)
+
+
+def plan(scene: Scene) -> Plan:
+    """The complete, resolved runs that ``scene``'s outputs need (module docstring).
+
+    Raises
+    ------
+    SceneError
+        What no run of the scene can do (the same for ``run`` and ``--dry-run``).
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"`scene` must be a compare.Scene, got {type(scene).__name__}")
+    _refusals(scene)
     out = scene.outputs
     times = out["profile_times"] or ()
     numerical = out["shock_time"] is True
@@ -155,8 +426,8 @@ def plan(scene: Scene) -> Plan:
         raise SceneError(f"{scene.source}: [outputs] asks for the lattice but every time is "
                          "0; give a later profile time")
     record = out["resolution"] if (out["spacetime"] or numerical) and lattice else None
-    if out["spacetime"] and record is not None and end / record > 4000:
-        record = end / 4000
+    if out["spacetime"] and record is not None and end / record > MAX_RECORD:
+        record = end / MAX_RECORD
 
     eps, b = scene.eps, scene.initial["b"]
     width = TAIL_WIDTHS / b
@@ -170,9 +441,12 @@ def plan(scene: Scene) -> Plan:
     if center is None:
         center = width if scene.initial["direction"] > 0 else length - width
 
+    from continuum.solve import SOLVERS
+
     continuum, skipped = {}, {}
     for method in scene.continuum_methods:
-        usable = [t for t in snapshots if method != "characteristics" or t_s is None
+        cls = SOLVERS[method]
+        usable = [t for t in snapshots if not cls.before_breaking or t_s is None
                   or t <= t_s * (1 + 1e-12)]
         left = [t for t in snapshots if t not in usable]
         if usable:
@@ -182,8 +456,20 @@ def plan(scene: Scene) -> Plan:
                                "or a finite-volume method there")
         if not snapshots:
             skipped[method] = ((), "no [outputs] profile_times: nothing to compare")
-    return Plan(scene=scene, prediction=needs_ts, t_s=t_s, degenerate=degenerate,
-                reason=reason, lattice=lattice, lattice_end=end, snapshot_times=snapshots,
-                record=record, stop_at_shock=stop_at_shock, continuum=continuum,
-                skipped=skipped, scores=tuple(out["scores"]) if continuum else (),
-                sites=sites, center=center)
+    scores = tuple(out["scores"]) if continuum else ()
+    phases = out["phases"] if scores and lattice else 1
+    shifts = tuple(k / phases for k in range(phases))
+    scored = tuple(sorted({T / eps for ts in continuum.values() for T in ts}))
+    lattice_job = (_lattice_job(scene, sites, center, shifts, snapshots,
+                                scored if phases > 1 else (), end, record, stop_at_shock)
+                   if lattice else None)
+    contacts = lattice_job.chain.contacts if lattice_job is not None else None
+    jobs = {m: _continuum_job(scene, m, ts, tuple(center + eps * s for s in shifts), contacts)
+            for m, ts in continuum.items()} if lattice else {}
+    caveats = _caveats(scene, bool(needs_ts or continuum), bool(scores), phases)
+    return Plan(scene=_resolved(scene, sites, center, lattice_job, jobs),
+                prediction=needs_ts, t_s=t_s, degenerate=degenerate, reason=reason,
+                lattice=lattice, lattice_end=end, snapshot_times=snapshots, record=record,
+                stop_at_shock=stop_at_shock, continuum=continuum, skipped=skipped,
+                scores=scores, sites=sites, center=center, phases=phases, shifts=shifts,
+                lattice_job=lattice_job, jobs=jobs, caveats=caveats)

@@ -143,10 +143,13 @@ def _scores_blocks(records: list, image: Image | None) -> list:
     for r in sorted(records, key=lambda r: np.nan_to_num(figures.as_float(r.get("t")),
                                                           nan=-np.inf)):
         latest[(r["score"], r["method"])] = r  # the last in time wins
-    base = ("score", "method", "t", "value")
-    blocks = [Heading("Scores"), Heading("At the latest time", 3),
+    base = ("score", "method", "t", "value", "min", "max", "phases")
+    phases = max((r.get("phases", 1) for r in records), default=1)
+    head = (f"value: median [min, max] over {phases} sub-bead phases" if phases > 1
+            else "value (one phase: it depends on the sub-bead phase of the pulse)")
+    blocks = [Heading("Scores"), Text(head), Heading("At the latest time", 3),
               Table(("score", "method", "t", "value", "parameters"),
-                    tuple((*key, _fmt(r.get("t")), _fmt(r.get("value")),
+                    tuple((*key, _fmt(r.get("t")), _value(r),
                            _params({k: v for k, v in r.items() if k not in base}))
                           for key, r in latest.items()))]
     series = figures.score_series(records)
@@ -160,6 +163,29 @@ def _scores_blocks(records: list, image: Image | None) -> list:
                                for score, methods in series.items()
                                for method, tv in methods.items()))]
     return blocks + ([image] if image is not None else [])
+
+
+def _caveat_blocks(result) -> list:
+    """The run's caveats (physics the continuum does not model, phase dependence)."""
+    caveats = getattr(result, "caveats", None) or []
+    return [Text("Caveat: " + c + ".") for c in caveats]
+
+
+def _computed_blocks(result, level: int = 2) -> list:
+    """How this was computed: the values the plan resolved (sites, centre, integrator
+    and dt, cells, CFL, limiter, phases)."""
+    computed = getattr(result.plan, "computed", None)
+    rows = computed() if computed is not None else []
+    if not rows:
+        return []
+    return [Heading("How this was computed", level), Table(("", "value"), tuple(rows))]
+
+
+def _value(r: dict) -> str:
+    """A score cell: the value, and its [min, max] over the sub-bead phases."""
+    if r.get("phases", 1) > 1 and r.get("min") is not None:
+        return f"{_fmt(r.get('value'))} [{_fmt(r.get('min'))}, {_fmt(r.get('max'))}]"
+    return _fmt(r.get("value"))
 
 
 def _dict_table(title: str, d: dict, header: tuple) -> list:
@@ -241,7 +267,8 @@ def _result_blocks(result, images: dict, level: int, prefix: str,
     for section, (fig, caption) in figures.scene_figures(result).items():
         images[f"{prefix}{section}.png"] = _png(fig)
         shots[section] = Image(f"{prefix}{section}.png", caption)
-    blocks = _scene_blocks(result, toml_link, level)
+    blocks = _caveat_blocks(result) + _scene_blocks(result, toml_link, level)
+    blocks += _computed_blocks(result, level)
     if result.plan is not None:
         blocks += [Heading("Plan", level), Items(tuple(result.plan.describe()))]
     blocks += sensitivity_caveat(result)
@@ -281,8 +308,8 @@ def write_report(result, out) -> list[Path]:
     blocks += [Heading("Files"), Text("[scene.toml](scene.toml): the resolved scene; "
                                       "[scores.json](scores.json): the score records; "
                                       "[fields.nc](fields.nc): the fields (NetCDF).")]
-    scores = {"scene": result.scene.name, "versions": result.versions,
-              "shock": result.shock, "scores": result.scores}
+    scores = {"scene": result.scene.name, "caveats": list(getattr(result, "caveats", [])),
+              "versions": result.versions, "shock": result.shock, "scores": result.scores}
     files = {"scene.toml": result.scene.to_toml(),
              "scores.json": json.dumps(_plain(scores), indent=2, allow_nan=False) + "\n",
              "fields.nc": lambda path: fields_dataset(result).to_netcdf(path)}

@@ -51,9 +51,10 @@ class SceneResult:
     Attributes
     ----------
     scene : compare.scene.Scene
-        The resolved scene (``scene.to_toml()`` is written beside every output).
+        The resolved scene, the plan's (``scene.to_toml()`` is written beside every
+        output; running it again reproduces the scores bit for bit).
     plan : compare.plan.Plan
-        What was run and why.
+        What was run and why, every value resolved.
     lattice : lattice.LatticeRun or None
         The chain's snapshots at the profile times (and its space-time record).
     continuum : dict
@@ -62,11 +63,16 @@ class SceneResult:
         Method name -> ``compare.align.Aligned`` (lattice against that method).
     shock : ShockTimes or None
     scores : list of dict
-        Tidy score records (``score``, ``method``, ``t``, ``value``, parameters).
+        Tidy score records (``score``, ``method``, ``t``, ``value``, parameters); a
+        lattice-continuum score's ``value`` is the median over the sub-bead phases,
+        ``min`` and ``max`` their range, ``phases`` their number.
     timings : dict
         Stage -> wall seconds.
     versions : dict
         Python and dependency versions.
+    caveats : list of str
+        Physics the continuum does not model, phase dependence (the plan's caveats),
+        stated in the report's first lines and in ``scores.json``.
     """
 
     scene: Any
@@ -78,6 +84,7 @@ class SceneResult:
     scores: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
     versions: dict = field(default_factory=dict)
+    caveats: list = field(default_factory=list)
 
     def write(self, out):
         """Write ``report.md``, ``report.html``, ``scores.json``, ``fields.nc``,

@@ -1,6 +1,9 @@
-"""Run a scene: exactly the runs of its plan, then alignment, scores and shock times.
+"""Run a scene: plan it (the only reading of the scene), then execute the plan.
 
 ``run(scene) -> SceneResult``; ``SceneResult.write(dir)`` writes the report.
+:func:`execute` reads only the :class:`~compare.plan.Plan`: the lattice runs (one per
+sub-bead phase), the continuum methods (one field per phase), alignment, scores (median
+and [min, max] over the phases) and shock times.
 """
 
 from __future__ import annotations
@@ -13,15 +16,14 @@ import time as _time
 import numpy as np
 
 from ._io import versions
-from .bridge import continuum_setup, lattice_setup
 from .plan import Plan, plan
 from .result import SceneResult, ShockTimes
-from .scene import Scene, SceneError
+from .scene import Scene
 
-__all__ = ["ShockWatch", "run"]
+__all__ = ["ShockWatch", "execute", "robust_records", "run"]
 
-#: Methods whose values are exact: sampled at cell centres placed on the contacts.
-EXACT = ("characteristics", "lax_oleinik")
+#: Keys a robust score record adds to a pointwise one (docs/scores.md).
+SPREAD_KEYS = ("min", "max", "phases")
 
 
 class ShockWatch:
@@ -38,35 +40,41 @@ class ShockWatch:
         return not any(math.isnan(v) for v in self.first.values())
 
 
-def _detectors(scene: Scene, resolution: float) -> dict:
+def _detectors(names: tuple, resolution: float) -> dict:
     from .detect import get_detector
 
     theta = {"theta": 0.1}
     return {name: get_detector(name, interval=resolution, **(theta if name == "hump" else {}))
-            for name in scene.outputs["detectors"]}
+            for name in names}
 
 
-def _lattice(scene: Scene, pl: Plan, timings: dict):
+def _snapshots(result, times) -> object:
+    keep = np.isin(result.t, times)
+    return dataclasses.replace(result, t=result.t[keep], strain=result.strain[keep],
+                               velocity=result.velocity[keep], energy=result.energy[keep])
+
+
+def _lattice(pl: Plan, timings: dict):
+    """The phase-0 run (snapshots, record, detectors) and the other phases' runs."""
     from lattice import simulate
 
-    chain, state = lattice_setup(scene, pl)
-    opts = scene.solvers.get("lattice", {"integrator": "auto", "dt": None})
-    detectors = _detectors(scene, pl.record) if scene.outputs["shock_time"] is True else {}
-    stop = ShockWatch(detectors, pl.record) if pl.stop_at_shock else None
-    times = list(pl.snapshot_times) or [pl.lattice_end]
-    if times[-1] < pl.lattice_end:
-        times.append(pl.lattice_end)
+    job = pl.lattice_job
+    detectors = _detectors(job.detectors, job.record) if job.detectors else {}
+    stop = ShockWatch(detectors, job.record) if job.stop_at_shock else None
     start = _time.perf_counter()
-    result = simulate(chain, state, times, integrator=opts["integrator"], dt=opts["dt"],
-                      record=pl.record, stop=stop, progress=pl.lattice_end > 2000)
+    result = simulate(job.chain, job.states[0], list(job.times), integrator=job.integrator,
+                      dt=job.dt, record=job.record, stop=stop, progress=job.end > 2000)
     timings["lattice"] = _time.perf_counter() - start
-    keep = np.isin(result.t, pl.snapshot_times)
-    run = dataclasses.replace(result, t=result.t[keep], strain=result.strain[keep],
-                              velocity=result.velocity[keep], energy=result.energy[keep])
-    return run, detectors
+    runs = [_snapshots(result, pl.snapshot_times)]
+    if len(job.states) > 1:
+        start = _time.perf_counter()
+        runs += [simulate(job.chain, state, list(job.phase_times), integrator=job.integrator,
+                          dt=job.dt) for state in job.states[1:]]
+        timings["lattice.phases"] = _time.perf_counter() - start
+    return runs, detectors
 
 
-def _shock_times(scene, pl, run, detectors) -> ShockTimes:
+def _shock_times(pl: Plan, run, detectors) -> ShockTimes:
     from .detect import sensitivity, shock_time_from_record
 
     numerical, rows = {}, []
@@ -80,47 +88,83 @@ def _shock_times(scene, pl, run, detectors) -> ShockTimes:
                       resolution=pl.record if detectors else None, sensitivity=rows)
 
 
-def _continuum(scene, pl, run, timings) -> dict:
-    from continuum import SOLVERS, solve
-
-    if not pl.continuum:
-        return {}
-    flux, profile, grid_for = continuum_setup(scene, pl, run.n.size, int(run.n[0]))
-    fields = {}
-    for method, times in pl.continuum.items():
-        opts = dict(scene.solvers[method])
-        per_site = opts.pop("cells_per_site")
-        if method in EXACT:
-            opts.setdefault("sample", "centers")
-        # the infinite speed at Y = 0 (p < 1, d0 = 0): every method that takes the
-        # floor gets the scene's theta (without it they refuse, UnboundedSpeedError)
-        takes = {f.name for f in dataclasses.fields(SOLVERS[method])}
-        if (scene.outputs["theta"] and scene.delta0 == 0 and scene.p < 1
-                and "theta" in takes):
-            opts.setdefault("theta", scene.outputs["theta"])
-        if "eps" in takes:  # a dispersive model's length scale is the scene's eps
-            opts.setdefault("eps", scene.eps)
-        grid = grid_for(per_site or (1 if method in EXACT else 4))
+def _continuum(pl: Plan, timings: dict) -> list[dict]:
+    """One dict method -> field per phase (the same method on the shifted profile)."""
+    fields = [{} for _ in pl.shifts]
+    for method, job in pl.jobs.items():
+        solver = job.solver()
         start = _time.perf_counter()
-        fields[method] = solve(flux, profile, grid, list(times), method=method, **opts)
+        for k, profile in enumerate(job.profiles):
+            fields[k][method] = solver.run(job.flux, profile, job.grid, np.array(job.times))
         timings[f"continuum.{method}"] = _time.perf_counter() - start
     return fields
 
 
-def _scores(scene, pl, run, fields) -> tuple[dict, list]:
+def _phase_scores(pl: Plan, run, fields: dict) -> tuple[dict, list]:
     from .align import align
     from .scores import evaluate, records_to_table
 
     aligned, records = {}, []
-    for method, field in fields.items():
-        keep = np.isclose(run.t[:, None] * scene.eps, field.t[None, :], rtol=1e-12,
+    for method, fld in fields.items():
+        keep = np.isclose(run.t[:, None] * pl.eps, fld.t[None, :], rtol=1e-12,
                           atol=1e-300).any(axis=1)
         sub = dataclasses.replace(run, t=run.t[keep], strain=run.strain[keep],
                                   velocity=run.velocity[keep], energy=run.energy[keep])
-        aligned[method] = align(sub, field, scene.eps, amplitude=scene.initial["a"])
+        aligned[method] = align(sub, fld, pl.eps, amplitude=pl.amplitude)
         rows = records_to_table(evaluate(aligned[method], pl.scores), nan=math.nan)
         records += [{"method": method, **row} for row in rows]
     return aligned, records
+
+
+def robust_records(per_phase: list[list[dict]]) -> list[dict]:
+    """The score records over the sub-bead phases: ``value`` the median, ``min`` and
+    ``max`` the range, ``phases`` their number (``nan`` where any phase is not finite).
+
+    Each phase's records come in the same order (same methods, scores and times); the
+    other keys (parameters, side results) are those of phase 0, the stated centre.
+    """
+    first = per_phase[0]
+    if any(len(rows) != len(first) for rows in per_phase):
+        raise ValueError("`per_phase` records differ in number between phases")
+    out = []
+    for i, row in enumerate(first):
+        values = np.array([rows[i]["value"] for rows in per_phase], dtype=float)
+        if np.all(np.isfinite(values)):
+            med, lo, hi = (float(np.median(values)), float(values.min()),
+                           float(values.max()))
+        else:
+            med = lo = hi = math.nan
+        out.append({**row, "value": med, "min": lo, "max": hi, "phases": len(per_phase)})
+    return out
+
+
+def _scores(pl: Plan, runs: list, fields: list) -> tuple[dict, list]:
+    aligned, records = _phase_scores(pl, runs[0], fields[0])
+    if len(runs) == 1:
+        return aligned, [{**r, "min": r["value"], "max": r["value"], "phases": 1}
+                         for r in records]
+    per_phase = [records] + [_phase_scores(pl, r, f)[1] for r, f in zip(runs[1:], fields[1:],
+                                                                       strict=True)]
+    return aligned, robust_records(per_phase)
+
+
+def execute(pl: Plan, timings: dict | None = None) -> SceneResult:
+    """Run exactly what ``pl`` resolved (it never reads the scene again)."""
+    if not isinstance(pl, Plan):
+        raise TypeError(f"`pl` must be a compare.plan.Plan, got {type(pl).__name__}")
+    timings = {} if timings is None else timings
+    start = _time.perf_counter()
+    runs, detectors = ([None], {})
+    if pl.lattice_job is not None:
+        runs, detectors = _lattice(pl, timings)
+    shock = _shock_times(pl, runs[0], detectors) if pl.prediction else None
+    fields = _continuum(pl, timings) if pl.jobs else [{}]
+    aligned, records = _scores(pl, runs, fields) if pl.scores else ({}, [])
+    # the onset on the space-time record (when a score asks for it) has its place here
+    timings["total"] = timings.get("plan", 0.0) + _time.perf_counter() - start
+    return SceneResult(scene=pl.scene, plan=pl, lattice=runs[0], continuum=fields[0],
+                       aligned=aligned, shock=shock, scores=records, timings=timings,
+                       versions=versions(), caveats=list(pl.caveats))
 
 
 def run(scene: Scene | str) -> SceneResult:
@@ -130,20 +174,6 @@ def run(scene: Scene | str) -> SceneResult:
                         f"{scene!r}")
     if not isinstance(scene, Scene):
         scene = Scene.load(scene)
-    if scene.is_sweep:
-        raise SceneError(f"{scene.source}: a sweep scene runs point by point "
-                         "(hertzshock reproduce, or compare.run on scene.points())")
-    timings = {}
     start = _time.perf_counter()
     pl = plan(scene)
-    timings["plan"] = _time.perf_counter() - start
-    lattice_run, detectors = (None, {})
-    if pl.lattice:
-        lattice_run, detectors = _lattice(scene, pl, timings)
-    shock = _shock_times(scene, pl, lattice_run, detectors) if pl.prediction else None
-    fields = _continuum(scene, pl, lattice_run, timings) if lattice_run is not None else {}
-    aligned, records = _scores(scene, pl, lattice_run, fields) if pl.scores else ({}, [])
-    timings["total"] = _time.perf_counter() - start
-    return SceneResult(scene=scene, plan=pl, lattice=lattice_run, continuum=fields,
-                       aligned=aligned, shock=shock, scores=records, timings=timings,
-                       versions=versions())
+    return execute(pl, {"plan": _time.perf_counter() - start})

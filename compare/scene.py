@@ -179,6 +179,11 @@ def _masses(v):
                      "[1.0, 2.0])")
 
 
+#: Sub-bead phases of the initial pulse every lattice-continuum score is taken over by
+#: default (docs/scores.md: the spread of 4 phases is within a few per cent of that of
+#: 16, at 4 times the lattice cost of the scored times).
+PHASES = 4
+
 #: table -> key -> (check, default).  The one description of a scene file.
 SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
     "": {"name": (_string, "scene"), "description": (_string, "")},
@@ -203,7 +208,8 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
                 "detectors": (_names("detectors"), ("hump", "paper")),
                 "resolution": (_number(0, 1e6, lo_open=True), 0.5),
                 "theta": (_optional(_number(0, 1, lo_open=True, hi_open=True)), None),
-                "scores": (_names("scores"), ())},
+                "scores": (_names("scores"), ()),
+                "phases": (_integer(1), PHASES)},
 }
 LATTICE_SOLVER = {"integrator": (_string, "auto"),
                   "dt": (_optional(_number(0, 1e3, lo_open=True)), None)}

@@ -24,12 +24,12 @@ from .integrators import (
     get_integrator,
 )
 from .laws import FPUT, LAWS, ForceLaw, Hertz, Linear, Toda
-from .simulate import LatticeRun, RunStats, simulate, stability_bound
+from .simulate import LatticeRun, RunStats, resolve_step, simulate, stability_bound
 from .state import State
 
 __all__ = [
     "BOUNDARIES", "DOP853", "FPUT", "INTEGRATORS", "LAWS", "Auto", "BlanesMoan4", "Chain",
     "ForceLaw", "Hertz", "IncompleteRunError", "Integrator", "LatticeError", "LatticeRun",
     "Linear", "NonFiniteError", "RunStats", "State", "Toda", "Verlet", "Yoshida4",
-    "Yoshida6", "get_integrator", "simulate", "stability_bound",
+    "Yoshida6", "get_integrator", "resolve_step", "simulate", "stability_bound",
 ]

@@ -23,7 +23,7 @@ from .integrators import Auto, Composition, get_integrator
 from .laws import HERTZ_CLIPPED, Hertz
 from .state import State
 
-__all__ = ["LatticeRun", "RunStats", "simulate", "stability_bound"]
+__all__ = ["LatticeRun", "RunStats", "resolve_step", "simulate", "stability_bound"]
 
 #: Steps between two finiteness checks of a fixed-step run.
 CHECK_EVERY = 4096
@@ -252,6 +252,53 @@ def _check_times(times) -> np.ndarray:
     return t
 
 
+def resolve_step(chain: Chain, state: State, integrator="auto", dt=None):
+    """The integrator and the time step :func:`simulate` uses for ``chain`` from ``state``.
+
+    ``"auto"`` is replaced by the method it chooses; a fixed-step method without ``dt``
+    gets its safety fraction of the stability limit. A planner calls this to state (and
+    check) the step before any run; ``simulate`` calls it too, so both refuse alike.
+
+    Returns
+    -------
+    (Integrator, float or None)
+        The concrete integrator and its step (None for an adaptive method).
+
+    Raises
+    ------
+    ValueError
+        No stable step exists, ``dt`` is beyond the stability limit, or the damping
+        sub-step is unstable.
+    """
+    state.check_against(chain)
+    integ = get_integrator(integrator, dt)
+    if isinstance(integ, Auto):
+        integ = integ.choose(chain)
+    step = None
+    if isinstance(integ, Composition):
+        w = omega_max(chain, state)
+        if not math.isfinite(w):
+            raise ValueError(
+                f"no stable `dt` exists for this state: omega_max = {w} (the stiffness "
+                "F'(y) is unbounded at a strain of the state or its reach, e.g. p < 1 "
+                "with a compression that underflows); allowed: a state whose compressions "
+                "are normal floats, or add precompression `delta0` > 0")
+        limit = integ.max_dt(w)
+        step = integ.dt if integ.dt is not None else integ.default_dt(w)
+        if step > limit:
+            raise ValueError(
+                f"`dt` = {step!r} is beyond the stability limit {limit:.4g} of "
+                f"{integ.name!r} for this state (h*omega_max < {integ.stability:.4g}, "
+                f"omega_max = {w:.4g}); allowed: 0 < dt <= {limit:.4g}"
+            )
+        if chain.damping * step > 0.5:
+            raise ValueError(
+                f"`dt` = {step!r} with `damping` = {chain.damping!r}: the dashpot sub-step "
+                f"needs damping*dt <= 0.5; allowed: dt <= {0.5 / chain.damping:.4g}"
+            )
+    return integ, step
+
+
 def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, record=None,
              stop=None, progress=False) -> LatticeRun:
     """Integrate ``chain`` from ``state`` and store the strain at ``times``.
@@ -290,31 +337,7 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
                         f"{check.show(stop)}")
     state.check_against(chain)
     times = _check_times(times)
-    integ = get_integrator(integrator, dt)
-    if isinstance(integ, Auto):
-        integ = integ.choose(chain)
-    step = None
-    if isinstance(integ, Composition):
-        w = omega_max(chain, state)
-        if not math.isfinite(w):
-            raise ValueError(
-                f"no stable `dt` exists for this state: omega_max = {w} (the stiffness "
-                "F'(y) is unbounded at a strain of the state or its reach, e.g. p < 1 "
-                "with a compression that underflows); allowed: a state whose compressions "
-                "are normal floats, or add precompression `delta0` > 0")
-        limit = integ.max_dt(w)
-        step = integ.dt if integ.dt is not None else integ.default_dt(w)
-        if step > limit:
-            raise ValueError(
-                f"`dt` = {step!r} is beyond the stability limit {limit:.4g} of "
-                f"{integ.name!r} for this state (h*omega_max < {integ.stability:.4g}, "
-                f"omega_max = {w:.4g}); allowed: 0 < dt <= {limit:.4g}"
-            )
-        if chain.damping * step > 0.5:
-            raise ValueError(
-                f"`dt` = {step!r} with `damping` = {chain.damping!r}: the dashpot sub-step "
-                f"needs damping*dt <= 0.5; allowed: dt <= {0.5 / chain.damping:.4g}"
-            )
+    integ, step = resolve_step(chain, state, integrator, dt)
 
     end = float(times[-1])
     landings = {float(t) for t in times}

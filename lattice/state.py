@@ -1,7 +1,8 @@
 r"""Initial states of a chain: displacements, velocities and the boundary data.
 
 The constructors cover the paper's initialisation from a strain profile
-(:meth:`State.from_strain`), explicit displacements (:meth:`State.from_displacement`),
+(:meth:`State.from_strain`, moving as a simple wave: :meth:`State.simple_wave`), explicit
+displacements (:meth:`State.from_displacement`),
 an impact (:meth:`State.striker`) and a piston (:meth:`State.piston`).
 """
 
@@ -91,6 +92,43 @@ class State:
         u = np.concatenate([[0.0], -np.cumsum(y[1:])])
         v = np.concatenate([[0.0], -np.cumsum(ydot[1:])])
         return cls(u=u, v=v, winding=float(y.sum()), kind="strain")
+
+    @classmethod
+    def simple_wave(cls, chain: Chain, strain, slope, *, eps: float = 1.0, direction: int = 1):
+        r"""A strain profile moving as the simple wave of the long-wave limit.
+
+        .. math::
+
+            \dot y_k(0) = -d\,\varepsilon\,\phi(y_k)\,Y_0'(\varepsilon k),
+            \qquad \phi(y) = \sqrt{F'(y)},
+
+        with :math:`F'` the chain law's stiffness (for the Hertzian law
+        :math:`\phi = \sqrt{p}\,(\delta_0 + y)^{(p-1)/2}`, the continuum's characteristic
+        speed), so that the pulse leaves in the direction ``d`` without a counter-moving
+        part. The one home of this initial velocity.
+
+        Parameters
+        ----------
+        chain : Chain
+        strain, slope : array_like, shape (n_contacts,)
+            :math:`y_k(0) = Y_0(\varepsilon k)` and the profile's derivative
+            :math:`Y_0'(\varepsilon k)` on ``chain.contacts``.
+        eps : float
+            ``> 0``: the continuum length of one contact, ``X = eps k``.
+        direction : {1, -1}
+            Right- or left-moving.
+        """
+        m = chain.n_contacts
+        y = check.array("strain", strain, (m,))
+        dy = check.array("slope", slope, (m,))
+        eps = check.positive("eps", eps)
+        if direction not in (1, -1) or isinstance(direction, bool):
+            raise ValueError(f"`direction` must be 1 or -1, got {check.show(direction)}")
+        with np.errstate(invalid="ignore"):
+            phi = np.sqrt(np.asarray(chain.law.stiffness(y), dtype=float))
+        state = cls.from_strain(chain, y, -direction * eps * phi * dy)
+        return cls(u=state.u, v=state.v, walls=state.walls, winding=state.winding,
+                   kind="simple_wave")
 
     @classmethod
     def striker(cls, chain: Chain, velocity: float, bead: int = 0):

@@ -166,10 +166,10 @@ def lattice_case(scene, time=None) -> LatticeCase:
     time ``t_s = T_s / eps``, lattice units), against dop853 at rtol 1e-12."""
     from continuum import Flux, Sech, shock_time
 
-    from ..bridge import lattice_setup
     from ..plan import plan
 
-    chain, state = lattice_setup(scene, plan(scene))
+    pl = plan(scene)
+    chain, state = pl.chain, pl.state
     if time is None:
         p, d0, a, b, direction = _scene_numbers(scene)
         t_s = shock_time(Flux(p=p, delta0=d0, direction=direction), Sech(a=a, b=b)).time

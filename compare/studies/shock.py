@@ -168,12 +168,11 @@ def shock_time_costs(scene, *, methods=("godunov", "muscl", "wave_propagation"),
 def _lattice_series(scene, exact, levels, repeats) -> list[dict]:
     from lattice import simulate
 
-    from ..bridge import lattice_setup
     from ..detect import get_detector
     from ..plan import plan
 
     pl = plan(scene)
-    chain, state = lattice_setup(scene, pl)
+    chain, state = pl.chain, pl.state
     eps = scene.eps
     t_s = exact / eps
     out = []

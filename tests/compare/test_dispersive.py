@@ -131,10 +131,8 @@ def front_result():
 
 
 def test_front_scene_starts_as_the_pistons_simple_wave(front_result):
-    from compare.bridge import lattice_setup
-
     res = front_result
-    _, state = lattice_setup(res.scene, res.plan)
+    state = res.plan.state
     # the wall moves with the compressed part: V = int_0^a phi, to the sum's O(b^2) error
     assert state.piston_velocity == pytest.approx(piston_velocity(1.5, D0, 0.001), rel=1e-3)
     assert state.v[-1] == 0.0 and state.v[0] == pytest.approx(state.piston_velocity)
