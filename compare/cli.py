@@ -83,13 +83,9 @@ def _run(args) -> int:
 
     scene = Scene.load(args.scene)
     if args.dry_run:
-        points = scene.points()
-        lines = [line for pt in points for line in plan(pt).describe()]
+        lines = plan(scene).describe()  # the planner refuses here as run does
         print(json.dumps(lines, indent=2) if args.json else "\n".join(lines))
         return 0
-    if scene.is_sweep:
-        raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock sweep` (or "
-                         "--dry-run to see its points)")
     out = _out(args.out)
     result = run(scene)
     paths = result.write(out)
@@ -207,7 +203,7 @@ def parser() -> argparse.ArgumentParser:
                            help="skip the cost-of-knowing-T_s chart")
         c.set_defaults(func=_study)
     w = sub.add_parser("sweep", help="a parameter sweep: one record per point, resumable")
-    w.add_argument("sweep", help="a sweep file, or a scene with [sweep] (e.g. fig3a)")
+    w.add_argument("sweep", help="a sweep file, or a built-in sweep (e.g. fig3a)")
     w.add_argument("--out", required=True, help="output folder (records and summaries)")
     w.add_argument("--workers", type=_positive_int, default=None,
                    help="processes (default: the cores; 1 runs in this process)")

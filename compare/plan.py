@@ -295,9 +295,6 @@ def _max_speed(scene: Scene) -> float:
 def _refusals(scene: Scene) -> None:
     """What no run of ``scene`` can do: refused here, before any work, for run and
     dry run alike."""
-    if scene.is_sweep:
-        raise SceneError(f"{scene.source}: a sweep scene is planned point by point: "
-                         "use scene.points()")
     fx = scene.effects
     if scene.continuum_methods and (fx["striker"] is not None or fx["piston"] is not None):
         raise SceneError(f"{scene.source}: continuum methods start from the [initial] "

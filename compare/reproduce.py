@@ -1,7 +1,7 @@
 """``hertzshock reproduce``: the paper's figures 1-4 and a table of shock times.
 
 Figures 1-2 are the scenes ``fig1a`` ... ``fig2c`` (profiles, space-time); figures 3-4
-are the sweeps ``fig3a`` ... ``fig4b``, run through :mod:`compare.sweeps` (resumable,
+are the built-in sweep files ``fig3a`` ... ``fig4b``, run through :mod:`compare.sweeps` (resumable,
 one record per point), each point a scene that asks only for the predicted and numerical
 shock times (its lattice run stops once every detector tripped).
 ``quick`` keeps every other sweep value and a coarser shock-time resolution.
@@ -22,10 +22,7 @@ SWEEPS = ("fig3a", "fig3b", "fig4a", "fig4b")
 
 
 def _quick(scene: Scene) -> Scene:
-    changes = {"outputs.resolution": max(scene.outputs["resolution"], 1.0)}
-    if scene.is_sweep:
-        changes["sweep.values"] = list(scene.sweep["values"][::2])
-    return scene.replace(**changes)
+    return scene.replace(**{"outputs.resolution": max(scene.outputs["resolution"], 1.0)})
 
 
 def shock_table(sweeps=SWEEPS, quick=False, progress=False, out=None,
@@ -48,8 +45,10 @@ def shock_table(sweeps=SWEEPS, quick=False, progress=False, out=None,
     rows, failed = [], []
     with tempfile.TemporaryDirectory(prefix="hertzshock-sweeps-") as tmp:
         for name in sweeps:
-            scene = Scene.load(name)
-            sweep = Sweep.from_scene(_quick(scene) if quick else scene)
+            sweep = Sweep.load(name)
+            if quick:
+                sweep = sweep.thinned(2, **{"outputs.resolution": max(
+                    sweep.base.outputs["resolution"], 1.0)})
             folder = Path(out if out is not None else tmp) / name
             result = run_sweep(sweep, folder, workers=workers, progress=progress)
             failed += [f"{name}: {r['error']}" for r in result.rows if r["status"] != "ok"]

@@ -163,13 +163,6 @@ def _piston(v):
     return {"velocity": _number(0, lo_open=True)(v["velocity"])}
 
 
-def _values(v):
-    if isinstance(v, list) and v and all(isinstance(x, int | float) and not isinstance(x, bool)
-                                          and math.isfinite(x) for x in v):
-        return tuple(float(x) for x in v)
-    raise ValueError("a non-empty list of finite numbers")
-
-
 def _masses(v):
     if isinstance(v, list | tuple) and v and all(isinstance(x, int | float)
                                                  and not isinstance(x, bool)
@@ -199,9 +192,6 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
     "effects": {"contact_loss": (_boolean, True), "damping": (_number(0, 100), 0.0),
                 "masses": (_optional(_masses), None), "striker": (_optional(_striker), None),
                 "piston": (_optional(_piston), None)},
-    "sweep": {"key": (_optional(_choice("material.p", "material.delta0", "initial.eps",
-                                        "initial.a", "initial.b")), None),
-              "values": (_optional(_values), None)},
     "outputs": {"profile_times": (_optional(_times), None),
                 "spacetime": (_boolean, False),
                 "shock_time": (_shock_output, False),
@@ -231,7 +221,6 @@ class Scene:
     effects: dict = field(default_factory=dict)
     solvers: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
-    sweep: dict = field(default_factory=dict)
     source: str = "<dict>"
 
     # -- construction ----------------------------------------------------------------
@@ -277,7 +266,7 @@ class Scene:
             raise SceneError(f"{source}: `{key}` = {top[key]!r} is not allowed; allowed: "
                              f"a table [{key}]")
         out = {"source": source, **_table(source, "", top, SCENE_SCHEMA[""])}
-        for table in ("material", "initial", "chain", "effects", "outputs", "sweep"):
+        for table in ("material", "initial", "chain", "effects", "outputs"):
             out[table] = _table(source, table, data.get(table, {}), SCENE_SCHEMA[table])
         solvers = data.get("solvers", {"lattice": {}})
         allowed = ["lattice", *names("solvers")]
@@ -301,17 +290,6 @@ class Scene:
 
     def _check_consistency(self):
         p, fx = self.material["p"], self.effects
-        if (self.sweep["key"] is None) != (self.sweep["values"] is None):
-            raise SceneError(f"{self.source}: [sweep] needs both `key` and `values`")
-        if self.sweep["key"] is not None:  # each value is checked as its key would be
-            table, key = self.sweep["key"].split(".")
-            for v in self.sweep["values"]:
-                try:
-                    SCENE_SCHEMA[table][key][0](v)
-                except ValueError as exc:
-                    raise SceneError(f"{self.source}: [sweep] values = "
-                                     f"{list(self.sweep['values'])!r} is not allowed; allowed: "
-                                     f"values of {table}.{key}: {exc} (got {v!r})") from None
         if not fx["contact_loss"] and p != round(p):
             raise SceneError(f"{self.source}: [effects] contact_loss = false needs an integer "
                              f"p (the bonded law), got [material] p = {p!r}")
@@ -347,19 +325,6 @@ class Scene:
         return self.initial["eps"]
 
     @property
-    def is_sweep(self) -> bool:
-        return self.sweep["key"] is not None
-
-    def points(self) -> list[Scene]:
-        """The scenes of a sweep, one per value (a plain scene is its own only point)."""
-        if not self.is_sweep:
-            return [self]
-        key = self.sweep["key"]
-        return [self.replace(**{key: v, "sweep.key": None, "sweep.values": None,
-                                "name": f"{self.name}[{key.split('.')[-1]}={v:g}]"})
-                for v in self.sweep["values"]]
-
-    @property
     def continuum_methods(self) -> tuple[str, ...]:
         return tuple(k for k in self.solvers if k != "lattice")
 
@@ -372,8 +337,6 @@ class Scene:
                                     for t in self.outputs["profile_times"]]
         for k in ("detectors", "scores"):
             out[k] = list(out[k])
-        if d["sweep"]["values"] is not None:
-            d["sweep"]["values"] = list(d["sweep"]["values"])
         if d["effects"]["masses"] is not None:
             d["effects"]["masses"] = list(d["effects"]["masses"])
         return d
@@ -382,10 +345,9 @@ class Scene:
         """The resolved scene as TOML (every default made explicit)."""
         d = self.to_dict()
         lines = [f"name = {_toml(d['name'])}", f"description = {_toml(d['description'])}"]
-        for table in ("material", "initial", "chain", "effects", "outputs", "sweep"):
+        for table in ("material", "initial", "chain", "effects", "outputs"):
             items = [f"{k} = {_toml(v)}" for k, v in d[table].items() if v is not None]
-            if items or table != "sweep":
-                lines += [f"\n[{table}]", *items]
+            lines += [f"\n[{table}]", *items]
         if not d["solvers"]:  # no solver at all, not the default lattice
             lines.append("\n[solvers]")
         for name, opts in d["solvers"].items():

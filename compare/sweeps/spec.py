@@ -19,12 +19,14 @@ A sweep file is strict TOML::
 
 Every point is the base scene with the axis values (and ``[outputs]``) put in, validated
 as a scene; a point that cannot be a scene is a :class:`~compare.scene.SceneError` at load
-time, naming the axis and the value.  A scene with the one-axis ``[sweep]`` table (the
-built-in ``fig3a`` ... ``fig4b``) is a sweep too (:meth:`Sweep.from_scene`).
+time, naming the axis and the value.  The paper's Figs 3-4 are the built-in sweep files
+``fig3a`` ... ``fig4b`` (:func:`builtin_sweeps`, in ``compare/sweeps/builtin/``), each
+over the built-in scene of the same name.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import itertools
 import json
@@ -35,7 +37,7 @@ from pathlib import Path
 
 from ..scene import SCENE_SCHEMA, Scene, SceneError, builtin_scenes
 
-__all__ = ["Point", "Sweep", "axis_values", "point_key"]
+__all__ = ["Point", "Sweep", "axis_values", "builtin_sweeps", "point_key"]
 
 #: Bumped when what a record holds changes: every stored record is then recomputed.
 RECORD_VERSION = 1
@@ -183,17 +185,18 @@ class Sweep:
     # -- construction ----------------------------------------------------------------
     @classmethod
     def load(cls, path) -> Sweep:
-        """A sweep file, or a scene (file or built-in name) with a one-axis ``[sweep]``."""
+        """A sweep file, or a built-in sweep by name (``"fig3a"``, :func:`builtin_sweeps`)."""
         p = Path(path)
-        if not p.exists() and str(path) in builtin_scenes():
-            return cls.from_scene(Scene.load(str(path)))
+        if not p.exists() and str(path) in builtin_sweeps():
+            from importlib import resources
+
+            text = resources.files("compare.sweeps.builtin").joinpath(f"{path}.toml").read_text()
+            return cls.from_toml(text, source=f"builtin:{path}")
         try:
             text = p.read_text()
         except OSError as exc:
             raise SceneError(f"{path}: cannot read the sweep file ({exc.strerror})") from None
         data = _parse(text, str(path))
-        if "axes" not in data and "sweep" in data:
-            return cls.from_scene(Scene.from_dict(data, source=str(path)))
         return cls.from_dict(data, source=str(path), folder=p.parent, text=text)
 
     @classmethod
@@ -264,20 +267,16 @@ class Sweep:
             _fail(source, f"base = {base!r} is not allowed; allowed: a built-in scene "
                           f"({', '.join(builtin_scenes())}) or a scene file (relative to "
                           "the sweep file)")
-        scene = Scene.load(path if path.exists() else base)
-        if scene.is_sweep:
-            scene = scene.replace(**{"sweep.key": None, "sweep.values": None})
-        return scene
+        return Scene.load(path if path.exists() else base)
 
-    @classmethod
-    def from_scene(cls, scene: Scene) -> Sweep:
-        """The sweep of a scene with a one-axis ``[sweep]`` table (``fig3a`` ...)."""
-        if not scene.is_sweep:
-            _fail(scene.source, "not a sweep: add [axes] (a sweep file) or [sweep] key/values")
-        base = scene.replace(**{"sweep.key": None, "sweep.values": None})
-        return cls(name=scene.name, description=scene.description, base=base,
-                   axes={scene.sweep["key"]: tuple(scene.sweep["values"])},
-                   source=scene.source, text=scene.to_toml())
+    def thinned(self, step: int = 2, **changes) -> Sweep:
+        """Every ``step``-th value of each axis, the base with ``changes``
+        (``{"outputs.resolution": 1.0}``): the quick version of a sweep."""
+        base = self.base.replace(**changes) if changes else self.base
+        base = dataclasses.replace(base, source=self.base.source)
+        return Sweep(name=self.name, description=self.description, base=base,
+                     axes={k: tuple(v[::step]) for k, v in self.axes.items()},
+                     mode=self.mode, source=self.source, text=self.text)
 
     # -- views -----------------------------------------------------------------------
     @property
@@ -314,5 +313,13 @@ class Sweep:
         return points
 
     def to_toml(self) -> str:
-        """The sweep as it was read (or, for a scene sweep, the resolved scene)."""
+        """The sweep as it was read."""
         return self.text
+
+
+def builtin_sweeps() -> list[str]:
+    """Names of the sweep files shipped with the package (the paper's Figs 3-4)."""
+    from importlib import resources
+
+    folder = resources.files("compare.sweeps.builtin")
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))

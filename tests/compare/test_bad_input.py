@@ -194,8 +194,6 @@ def valid_scenes(draw) -> dict:
     """A scene dict that satisfies every rule (values and the cross-table ones)."""
     data: dict = {}
     for table, schema in SCENE_SCHEMA.items():
-        if table == "sweep":
-            continue
         keys = [k for k in schema if (table, k) in GOOD]
         chosen = draw(st.lists(st.sampled_from(keys), unique=True, max_size=len(keys))) if keys \
             else []
@@ -225,17 +223,13 @@ def valid_scenes(draw) -> dict:
         data.setdefault("material", {})["p"] = draw(st.integers(1, 5))
     if data.get("chain", {}).get("boundary", "fixed") == "fixed" and draw(st.booleans()):
         data.setdefault("effects", {})["piston"] = {"velocity": draw(floats(1e-3, 5))}
-    if draw(st.booleans()):
-        data["sweep"] = {"key": draw(st.sampled_from(["material.delta0", "initial.eps",
-                                                      "initial.a"])),
-                         "values": draw(st.lists(floats(0.01, 1), min_size=1, max_size=3))}
     return data
 
 
 def _one_bad_key(draw, data):
     """Replace or add one key of ``data`` with a value it must refuse; (table, key, value)."""
-    slots = [(t, k) for t, s in SCENE_SCHEMA.items() for k in s if t != "sweep"
-             and not (t == "" and k in ("name", "description")) and k != "detectors"]
+    slots = [(t, k) for t, s in SCENE_SCHEMA.items() for k in s
+             if not (t == "" and k in ("name", "description")) and k != "detectors"]
     slots += [("", "name"), ("outputs", "detectors"), ("solvers.lattice", "dt"),
               ("solvers.lattice", "integrator"), ("solvers.characteristics", "cells_per_site")]
     table, key = draw(st.sampled_from(slots))
@@ -322,12 +316,6 @@ def _load_or_refuse(text: str, source=SOURCE):
     again = Scene.from_toml(scene.to_toml(), source=source)
     assert again == scene
     assert again.to_toml() == scene.to_toml()
-    try:  # a sweep's points are scenes too
-        points = scene.points()
-    except SceneError as exc:  # e.g. a swept p that the bonded law refuses
-        _check_error(exc, f"{source} (modified)")
-    else:
-        assert all(not point.is_sweep for point in points)
     return scene
 
 
@@ -415,14 +403,12 @@ def test_scene_bad_time_spec_is_refused(value):
     ("[solvers.godunov]\nboundary = {a = 1}\n", r"\[solvers.godunov\] .*boundary.*'a'"),
     ("[solvers.characteristics]\ncells_per_site = 0\n",
      r"\[solvers.characteristics\] cells_per_site = 0 is not allowed; allowed: an integer"),
-    ("[sweep]\nkey = \"material.p\"\nvalues = [1.0, -1.0]\n", r"\[sweep\] values = \[1.0, "
-     r"-1.0\] is not allowed; allowed: values of material.p: a finite number in \(0, 50\] "
-     r"\(got -1.0\)"),
+    ("[sweep]\nkey = \"material.p\"\nvalues = [1.0, -1.0]\n", r"unknown table \[sweep\]; "
+     r"allowed: .*outputs"),
 ])
 def test_scene_structure_errors_name_key_value_and_allowed(text, match):
     with pytest.raises(SceneError, match=match) as info:
-        scene = Scene.from_toml(text, source=SOURCE)
-        scene.points()
+        Scene.from_toml(text, source=SOURCE)
     _check_error(info.value)
 
 
@@ -587,8 +573,6 @@ def test_scene_replace_bad_values_name_key_value_and_allowed(changes, match):
                       r"got None"),
     (3.0, TypeError, r"`scene` must be a Scene.*got 3.0"),
     ("nosuch_scene", SceneError, r"nosuch_scene: cannot read the scene file"),
-    (BASE.replace(**{"sweep.key": "material.p", "sweep.values": [1.0, 2.0]}), SceneError,
-     r"base.toml \(modified\): a sweep scene runs point by point"),
 ])
 def test_run_refuses_what_is_not_a_scene(value, error, match):
     from compare.run import run

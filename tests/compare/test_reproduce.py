@@ -36,7 +36,9 @@ def test_reproduce_quick_writes_every_file(reproduced):
 def test_reproduce_table_has_every_quick_sweep_point(reproduced):
     rows = json.loads((reproduced / "shock_times.json").read_text())
     rows = rows["table"] if isinstance(rows, dict) else rows
-    expected = sum(len(Scene.load(s).sweep["values"][::2]) for s in SWEEPS)
+    from compare.sweeps import Sweep
+
+    expected = sum(len(Sweep.load(s).thinned(2).points()) for s in SWEEPS)
     assert len(rows) == expected
     assert all(r["predicted"] is None or r["predicted"] > 0 for r in rows)
 

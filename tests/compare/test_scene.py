@@ -53,9 +53,7 @@ def load(text, source="scene.toml"):
                                                r"a table \{ velocity"),
     ("[effects]\nmasses = [1.0, -2.0]\n", r"masses = \[1.0, -2.0\] is not allowed"),
     ("[outputs]\nscores = [\"l1\"]\n", r"scores need a continuum method"),
-    ("[sweep]\nkey = \"material.p\"\n", r"\[sweep\] needs both `key` and `values`"),
-    ("[sweep]\nkey = \"chain.sites\"\nvalues = [1.0]\n", r"\[sweep\] key = 'chain.sites' is "
-                                                       r"not allowed"),
+    ("[sweep]\nkey = \"material.p\"\n", r"unknown table \[sweep\]; allowed: .*outputs"),
     ("[material\np = 1\n", r"scene.toml: not valid TOML"),
 ])
 def test_scene_rejects_with_file_key_value_and_allowed(text, match):
@@ -93,11 +91,14 @@ def test_builtin_scenes_cover_every_panel_and_load():
         Scene.load(name)
 
 
-def test_sweep_scene_points():
-    scene = Scene.load("fig3a")
-    points = scene.points()
-    assert [pt.p for pt in points] == list(scene.sweep["values"])
-    assert all(pt.delta0 == 0.001 and not pt.is_sweep for pt in points)
+def test_builtin_sweep_points_are_its_base_scene_over_p():
+    from compare.sweeps import Sweep
+
+    sweep = Sweep.load("fig3a")
+    points = [pt.scene for pt in sweep.points()]
+    assert [pt.p for pt in points] == list(sweep.axes["material.p"])
+    assert all(pt.delta0 == 0.001 for pt in points)
+    assert Scene.load("fig3a").to_toml() == sweep.base.to_toml()
 
 
 def test_scene_replace_validates_again():

@@ -118,7 +118,6 @@ def test_grid_points_in_order_and_keys_follow_content():
 def test_scene_sweep_is_a_sweep():
     sweep = Sweep.load("fig3a")
     assert list(sweep.axes) == ["material.p"] and len(sweep.points()) == 12
-    assert not sweep.base.is_sweep
 
 
 # --- records, resume, faults (serial: the logic, not the executor) -------------------------
