@@ -29,7 +29,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ._registry import real, resolve
+from .registries import real, resolve
 
 __all__ = [
     "DETECTORS", "Detector", "Hump", "Paper", "get_detector", "sensitivity",

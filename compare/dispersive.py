@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._registry import real
+from .registries import real
 
 __all__ = ["DSWFronts", "KdVPrediction", "dsw_fronts", "fit_speed", "kdv_prediction",
            "leading_peaks", "piston_strain", "piston_velocity"]

@@ -1,11 +1,19 @@
-"""The names of every registry a scene may refer to, from the registries themselves.
+"""compare's one registry module: lookup by name, and the names a scene may refer to.
 
 One source of truth per family: continuum solvers (``continuum.solve.SOLVERS``),
 lattice integrators (``lattice.INTEGRATORS``), scores (``compare.scores.SCORES``) and
-shock detectors (``compare.detect.DETECTORS``).
+shock detectors (``compare.detect.DETECTORS``). :func:`resolve` builds a configured
+score or detector from a name, a class or an instance; :func:`real` is the check of
+their numeric parameters (the scene's own checks are in :mod:`compare.scene`).
 """
 
 from __future__ import annotations
+
+import difflib
+
+import numpy as np
+
+__all__ = ["names", "real", "resolve"]
 
 
 def names(kind: str) -> list[str]:
@@ -28,3 +36,42 @@ def names(kind: str) -> list[str]:
         return list(DETECTORS)
     raise ValueError(f"`kind` = {kind!r} is unknown; allowed: solvers, integrators, scores, "
                      "detectors")
+
+
+def real(name: str, value: object) -> float:
+    """``value`` as a float; ``TypeError`` naming ``name`` if it is not a real number."""
+    if isinstance(value, bool | str | bytes) or not isinstance(
+            value, int | float | np.integer | np.floating):
+        raise TypeError(f"`{name}` must be a real number, got {value!r}")
+    return float(value)
+
+
+def resolve(family: str, spec, registry: dict, base: type, **params):
+    """A configured object of ``registry`` from a name, a class or an instance.
+
+    Raises
+    ------
+    ValueError
+        Unknown name (the message lists the names and suggests the closest).
+    TypeError
+        Parameters given with an instance, or a parameter the class does not have.
+    """
+    if isinstance(spec, base):
+        if params:
+            raise TypeError(f"parameters {sorted(params)} given with a configured "
+                            f"{spec.name!r} {family}; pass it by name instead")
+        return spec
+    if isinstance(spec, type) and issubclass(spec, base) and spec.name:
+        cls = spec
+    elif isinstance(spec, str) and spec in registry:
+        cls = registry[spec]
+    else:
+        near = difflib.get_close_matches(str(spec), list(registry), n=1, cutoff=0.4)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise ValueError(f"`{family}` must be one of {tuple(registry)}, got {spec!r}{hint}")
+    allowed = sorted(cls.__dataclass_fields__)
+    unknown = sorted(set(params) - set(allowed))
+    if unknown:
+        raise TypeError(f"{family} {cls.name!r} has no parameter(s) {unknown}; allowed: "
+                        f"{allowed}")
+    return cls(**params)

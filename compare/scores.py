@@ -30,9 +30,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from ._registry import real, resolve
 from .align import Aligned
 from .dispersive import fit_speed, leading_peaks
+from .registries import real, resolve
 
 __all__ = [
     "SCORES", "FrontPosition", "L1", "L2", "LeadAmplitude", "LeadSpeed", "Linf",

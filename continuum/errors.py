@@ -5,6 +5,18 @@ exceptions here are for computations that were asked something they cannot deliv
 (characteristics past breaking, non-finite values, a violated CFL bound, a run that
 stopped before its end time). All derive from :class:`ContinuumError`, so a caller
 (the CLI, a study) can catch the family in one clause.
+
+One name, one contract, in both packages: ``lattice`` and ``continuum`` each define
+:class:`NonFiniteError` ("a computed state or field held NaN or inf; the run raises
+instead of returning it, and says where: time and site or cell") and
+:class:`IncompleteRunError` ("a run ended before its last requested time without being
+asked to stop, e.g. a step budget or an adaptive integrator that gave up; the message
+names the time reached and the option to change"), each under the package's base
+(:class:`ContinuumError`, a ``RuntimeError``). They are two classes, not one, because the
+packages never import each other (the dependency rule, docs/design.md) and a third,
+shared package for two exception classes would be a dependency of its own; a caller
+that runs both (``compare``, the CLI) catches ``(lattice.LatticeError,
+continuum.ContinuumError)`` or the two classes of one name.
 """
 
 from __future__ import annotations
@@ -46,7 +58,8 @@ class BreakingError(ContinuumError):
 
 
 class NonFiniteError(ContinuumError):
-    """A computed field contains NaN or infinite values."""
+    """A computed field contains NaN or infinite values (the shared contract in the
+    module docstring; ``lattice.NonFiniteError`` is its twin)."""
 
 
 class CFLError(ContinuumError):
@@ -66,7 +79,8 @@ class UnboundedSpeedError(CFLError, ValueError):
 
 
 class IncompleteRunError(ContinuumError):
-    """A time integration stopped before reaching its requested end time."""
+    """A time integration stopped before reaching its requested end time (the shared
+    contract in the module docstring; ``lattice.IncompleteRunError`` is its twin)."""
 
 
 class ContactLossError(ContinuumError):

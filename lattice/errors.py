@@ -4,6 +4,18 @@ Bad *input* raises ``ValueError``/``TypeError`` at the boundary (see ``_validate
 the exceptions here are for a run that was set up correctly but did not succeed.
 A run never returns non-finite data or stops short of its last requested time
 as if it were a success.
+
+One name, one contract, in both packages: ``lattice`` and ``continuum`` each define
+:class:`NonFiniteError` ("a computed state or field held NaN or inf; the run raises
+instead of returning it, and says where: time and site or cell") and
+:class:`IncompleteRunError` ("a run ended before its last requested time without being
+asked to stop, e.g. a step budget or an adaptive integrator that gave up; the message
+names the time reached and the option to change"), each under the package's base
+(:class:`LatticeError`, a ``RuntimeError``). They are two classes, not one, because the
+packages never import each other (the dependency rule, docs/design.md) and a third,
+shared package for two exception classes would be a dependency of its own; a caller
+that runs both (``compare``, the CLI) catches ``(lattice.LatticeError,
+continuum.ContinuumError)`` or the two classes of one name.
 """
 
 from __future__ import annotations
@@ -16,7 +28,8 @@ class LatticeError(RuntimeError):
 
 
 class NonFiniteError(LatticeError):
-    """The state became non-finite (NaN or inf) during a run.
+    """The state became non-finite (NaN or inf) during a run (the shared contract in
+    the module docstring; ``continuum.NonFiniteError`` is its twin).
 
     Attributes
     ----------
@@ -39,4 +52,6 @@ class NonFiniteError(LatticeError):
 
 
 class IncompleteRunError(LatticeError):
-    """A run ended before its last requested time without being asked to stop."""
+    """A run ended before its last requested time without being asked to stop (the
+    shared contract in the module docstring; ``continuum.IncompleteRunError`` is its
+    twin)."""

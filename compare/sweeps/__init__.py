@@ -12,8 +12,9 @@ The command line: ``hertzshock sweep SWEEP.toml --out DIR [--workers N]
 from .engine import SweepFailed, SweepInterrupted, SweepResult, run_sweep
 from .executors import MAX_ATTEMPTS, Dask, Pool, Serial, make_executor
 from .records import RecordStore
-from .spec import Point, Sweep, axis_values, point_key
+from .spec import Point, Sweep, axis_values, builtin_sweeps, point_key
 
 __all__ = ["MAX_ATTEMPTS", "Dask", "Point", "Pool", "RecordStore", "Serial", "Sweep",
-           "SweepFailed", "SweepInterrupted", "SweepResult", "axis_values", "make_executor",
+           "SweepFailed", "SweepInterrupted", "SweepResult", "axis_values", "builtin_sweeps",
+           "make_executor",
            "point_key", "run_sweep"]

@@ -163,3 +163,11 @@ scores = ["linf"]
     assert scores["caveats"] == res.caveats
     first = (tmp_path / "report.md").read_text().split("\n\n")[1]
     assert first.startswith("Caveat: the chain is damped")
+
+
+def test_compare_exports_its_public_api():
+    import compare
+
+    for name in compare.__all__:
+        assert getattr(compare, name) is not None
+    assert compare.run is run and compare.plan is plan and compare.execute is execute
