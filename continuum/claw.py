@@ -38,8 +38,9 @@ from .solver import Outcome, Solver, floored_flux, speed_bound
 __all__ = ["ClawResult", "Clawpack", "SharpClaw", "load_pyclaw", "run_pyclaw"]
 
 _PYCLAW = None
-LIMITERS = {"none": 0, "minmod": 1, "superbee": 2, "van_leer": 3, "mc": 4}
-BOUNDARIES = ("outflow", "periodic")
+#: PyClaw's wave limiters, name -> its integer code (``solver.limiters``); the names are
+#: those of :data:`continuum.fv.LIMITERS`, the slope limiters of our own schemes.
+CLAW_LIMITERS = {"none": 0, "minmod": 1, "superbee": 2, "van_leer": 3, "mc": 4}
 
 
 def load_pyclaw():
@@ -118,14 +119,16 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
         raise ValueError(f"`kind` = {kind!r} is unknown; allowed: 'classic', 'sharpclaw'")
     if order not in (1, 2):
         raise ValueError(f"`order` = {order!r} is out of range; allowed: 1, 2")
-    if limiter not in LIMITERS:
-        raise ValueError(f"`limiter` = {limiter!r} is unknown; allowed: {', '.join(LIMITERS)}")
+    if limiter not in CLAW_LIMITERS:
+        raise ValueError(f"`limiter` = {limiter!r} is unknown; allowed: "
+                         f"{', '.join(CLAW_LIMITERS)}")
     cfl_limit = 1.0 if kind == "classic" else 0.5
     if not 0 < cfl <= cfl_limit:
         raise ValueError(f"`cfl` = {cfl!r} is out of range for {kind}; "
                          f"allowed: 0 < cfl <= {cfl_limit}")
-    if boundary not in BOUNDARIES:
-        raise ValueError(f"`boundary` = {boundary!r} is unknown; allowed: {BOUNDARIES}")
+    if boundary not in Clawpack.boundaries:
+        raise ValueError(f"`boundary` = {boundary!r} is unknown; allowed: "
+                         f"{Clawpack.boundaries}")
     if riemann == "burgers" and (flux.p != 3 or isinstance(flux, CappedFlux)):
         raise ValueError(f"`riemann` = 'burgers' maps p = 3 only; got `p` = {flux.p!r}")
     q0 = np.asarray(q0, dtype=float)
@@ -145,7 +148,7 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
     if kind == "classic":
         solver = pyclaw.ClawSolver1D(rp)
         solver.order = order
-        solver.limiters = LIMITERS[limiter]
+        solver.limiters = CLAW_LIMITERS[limiter]
         solver.cfl_max = 1.0
     else:
         solver = pyclaw.SharpClawSolver1D(rp)
@@ -259,12 +262,12 @@ class Clawpack(Solver):
                              f"allowed: 0 < cfl <= {limit}")
         if self.scheme_order not in (1, 2):
             raise ValueError(f"`scheme_order` = {self.scheme_order!r}; allowed: 1, 2")
-        if self.limiter not in LIMITERS:
+        if self.limiter not in CLAW_LIMITERS:
             raise ValueError(f"`limiter` = {self.limiter!r} is unknown; allowed: "
-                             f"{', '.join(LIMITERS)}")
-        if self.boundary not in BOUNDARIES:
+                             f"{', '.join(CLAW_LIMITERS)}")
+        if self.boundary not in self.boundaries:
             raise ValueError(f"`boundary` = {self.boundary!r} is unknown; allowed: "
-                             f"{', '.join(BOUNDARIES)}")
+                             f"{', '.join(self.boundaries)}")
         if self.riemann not in ("python", "burgers"):
             raise ValueError(f"`riemann` = {self.riemann!r}; allowed: 'python', 'burgers'")
         object.__setattr__(self, "theta", optional_fraction("theta", self.theta))

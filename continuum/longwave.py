@@ -298,7 +298,7 @@ class LongWave(Solver):
         c = self.cfl
         if isinstance(c, bool) or not isinstance(c, int | float) or not 0 < c <= 1:
             raise ValueError(f"`cfl` = {c!r} is out of range; allowed: 0 < cfl <= 1")
-        if self.boundary not in ("outflow", "periodic"):
+        if self.boundary not in self.boundaries:
             raise ValueError(f"`boundary` = {self.boundary!r} is unknown; allowed: "
                              "'outflow', 'periodic'")
         _check_initial_velocity(self.initial_velocity)

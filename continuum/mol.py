@@ -125,7 +125,7 @@ class PyPDE(Solver):
         if not (isinstance(self.cfl, int | float) and 0 < self.cfl <= SCHEMES[self.scheme][1]):
             raise ValueError(f"`cfl` = {self.cfl!r} is out of range; allowed: "
                              f"0 < cfl <= {SCHEMES[self.scheme][1]}")
-        if self.boundary not in ("outflow", "periodic"):
+        if self.boundary not in self.boundaries:
             raise ValueError(f"`boundary` = {self.boundary!r} is unknown; allowed: "
                              "'outflow', 'periodic'")
         m = self.max_steps

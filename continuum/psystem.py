@@ -53,6 +53,7 @@ import numba as nb
 import numpy as np
 
 from ._checks import optional_fraction, positive
+from .claw import CLAW_LIMITERS
 from .errors import CFLError, IncompleteRunError, NonFiniteError
 from .flux import CappedFlux, Flux
 from .fv import _kernels as K
@@ -65,7 +66,6 @@ __all__ = ["INITIAL_VELOCITIES", "PSystemClawpack", "PSystemFV", "Stress", "init
 
 #: The named initial velocities; a :class:`~continuum.profiles.Profile` of ``W0`` also works.
 INITIAL_VELOCITIES = ("simple_wave", "zero")
-BOUNDARIES = ("outflow", "periodic", "wall")
 MAX_STEPS = 1_000_000
 _GAUSS = np.polynomial.legendre.leggauss(6)
 
@@ -247,6 +247,7 @@ def _fill(ext: np.ndarray, u: np.ndarray, g: int, boundary: str, odd: bool) -> N
 class _PSystem(Solver):
     """Options shared by the p-system solvers (abstract)."""
 
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "wall")
     boundary: str = "outflow"
     initial_velocity: str | Profile = "simple_wave"
     floor: float = 1e-12
@@ -258,9 +259,9 @@ class _PSystem(Solver):
     velocity_meaning: ClassVar[str] = "W = -(bead velocity), W(X, T) = -v_n(t)"
 
     def _validate_common(self) -> None:
-        if self.boundary not in BOUNDARIES:
+        if self.boundary not in self.boundaries:
             raise ValueError(f"`boundary` = {self.boundary!r} is unknown; allowed: "
-                             f"{', '.join(BOUNDARIES)}")
+                             f"{', '.join(self.boundaries)}")
         _check_initial_velocity(self.initial_velocity)
         f = self.floor
         if isinstance(f, bool) or not isinstance(f, int | float) or not 0.0 <= f < 1.0:
@@ -329,7 +330,6 @@ class PSystemFV(_PSystem):
 
     name: ClassVar[str] = "psystem_fv"
     model: ClassVar[str] = "p_system"
-    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "wall")
 
     def __post_init__(self) -> None:
         if self.limiter not in LIMITERS:
@@ -452,8 +452,6 @@ def riemann_solver(stress: Stress):
     return rp
 
 
-CLAW_LIMITERS = {"none": 0, "minmod": 1, "superbee": 2, "van_leer": 3, "mc": 4}
-
 
 @dataclass(frozen=True, kw_only=True)
 class PSystemClawpack(_PSystem):
@@ -480,7 +478,6 @@ class PSystemClawpack(_PSystem):
 
     name: ClassVar[str] = "psystem_clawpack"
     model: ClassVar[str] = "p_system"
-    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "wall")
     step_budget: ClassVar[int] = 3_000
     requires: ClassVar[tuple[str, ...]] = ("clawpack",)
 

@@ -22,7 +22,17 @@ from .field import ContinuumField, FieldStats
 from .flux import CappedFlux, Flux
 from .profiles import Profile
 
-__all__ = ["Outcome", "Solver", "as_times", "floored_flux", "flux_meta", "speed_bound"]
+__all__ = ["BOUNDARIES", "Outcome", "Solver", "as_times", "floored_flux", "flux_meta",
+           "speed_bound"]
+
+#: The boundary conditions of the continuum methods, name -> meaning: the package's one
+#: vocabulary. Each method offers a subset, its class attribute ``boundaries``.
+BOUNDARIES = {
+    "outflow": "zero-gradient ghost cells: waves leave the domain",
+    "periodic": "the domain closes on itself",
+    "inflow": "a fixed upstream state (the option `inflow`)",
+    "wall": "a reflecting wall (the p-system: velocity odd, strain even)",
+}
 
 
 def as_times(times: object) -> np.ndarray:
@@ -156,7 +166,8 @@ class Solver(ABC):
     #: ``delta0 + Y >= 0``: ``"kept"`` (by construction), ``"checked"`` (else a
     #: ContactLossError) or ``"none"`` (not promised).
     contact: ClassVar[str] = "none"
-    #: The values of its ``boundary`` option (empty: no boundary, a whole-line solution).
+    #: The values of its ``boundary`` option, from :data:`BOUNDARIES` (empty: no
+    #: boundary, a whole-line solution).
     boundaries: ClassVar[tuple[str, ...]] = ()
     #: Scene quantities it takes as options: ``"theta"`` (the speed floor, every
     #: method) and ``"eps"`` (the dispersive length of a long-wave model).

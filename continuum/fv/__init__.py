@@ -9,7 +9,6 @@
 from .grid import Grid
 from .limiters import LIMITERS
 from .schemes import (
-    BOUNDARIES,
     ContactLossError,
     FiniteVolume,
     Godunov,
@@ -20,7 +19,6 @@ from .schemes import (
 from .stepping import TIME_STEPPERS, TimeStepper
 
 __all__ = [
-    "BOUNDARIES",
     "LIMITERS",
     "TIME_STEPPERS",
     "ContactLossError",

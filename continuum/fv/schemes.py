@@ -42,12 +42,10 @@ from .limiters import LIMITERS
 from .stepping import TIME_STEPPERS, TimeStepper
 
 __all__ = [
-    "BOUNDARIES", "ContactLossError", "FiniteVolume", "Godunov", "Muscl", "WavePropagation",
+    "ContactLossError", "FiniteVolume", "Godunov", "Muscl", "WavePropagation",
     "flux_values", "march",
 ]
 
-#: Boundary conditions of the finite-volume schemes.
-BOUNDARIES = ("outflow", "periodic", "inflow")
 #: Default cap on the number of time steps of one run.
 MAX_STEPS = 1_000_000
 #: States below ``-delta0`` by more than this (relative to the data's scale) are an error.
@@ -91,6 +89,7 @@ class FiniteVolume(Solver):
     """
 
     cfl: float = 0.9
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "inflow")
     boundary: str = "outflow"
     inflow: float | None = None
     max_steps: int = MAX_STEPS
@@ -106,8 +105,8 @@ class FiniteVolume(Solver):
                 f"allowed: 0 < cfl <= {self.cfl_limit:.6g}"
             )
         object.__setattr__(self, "cfl", c)
-        if self.boundary not in BOUNDARIES:
-            raise ValueError(_closest("boundary", self.boundary, BOUNDARIES))
+        if self.boundary not in self.boundaries:
+            raise ValueError(_closest("boundary", self.boundary, self.boundaries))
         if (self.boundary == "inflow") != (self.inflow is not None):
             raise ValueError(
                 f"`inflow` must be a state exactly when boundary='inflow'; got "
@@ -350,7 +349,6 @@ class Godunov(FiniteVolume):
     name: ClassVar[str] = "godunov"
     tvd: ClassVar[bool] = True
     contact: ClassVar[str] = "kept"
-    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "inflow")
     order: ClassVar[float] = 1
     ghosts: ClassVar[int] = 1
 
@@ -408,7 +406,6 @@ class Muscl(FiniteVolume):
     name: ClassVar[str] = "muscl"
     tvd: ClassVar[bool] = True
     contact: ClassVar[str] = "kept"
-    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic", "inflow")
     order: ClassVar[float] = 2
     ghosts: ClassVar[int] = 2
 
