@@ -58,7 +58,7 @@ def _methods(args) -> int:
     from continuum.solve import SOLVERS
     from lattice import INTEGRATORS
 
-    from .registries import names
+    from .scene import names
 
     rows = [{"family": "lattice integrator", "name": name,
              "order": getattr(cls, "order", None)} for name, cls in INTEGRATORS.items()]

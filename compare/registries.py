@@ -1,10 +1,11 @@
-"""compare's one registry module: lookup by name, and the names a scene may refer to.
+"""compare's one registry module: lookup by name, class or instance.
 
-One source of truth per family: continuum solvers (``continuum.solve.SOLVERS``),
-lattice integrators (``lattice.INTEGRATORS``), scores (``compare.scores.SCORES``) and
-shock detectors (``compare.detect.DETECTORS``). :func:`resolve` builds a configured
-score or detector from a name, a class or an instance; :func:`real` is the check of
-their numeric parameters (the scene's own checks are in :mod:`compare.scene`).
+compare's registries (``compare.scores.SCORES``, ``compare.detect.DETECTORS``) are
+name -> class tables; :func:`resolve` builds a configured score or detector from a
+name, a class or an instance, and :func:`real` checks their numeric parameters. The
+names a scene may refer to, across the packages, are :func:`compare.scene.names`: it
+reads the registries, which import this module, so it lives with the scene (a lookup
+here would make the two import each other).
 """
 
 from __future__ import annotations
@@ -13,29 +14,7 @@ import difflib
 
 import numpy as np
 
-__all__ = ["names", "real", "resolve"]
-
-
-def names(kind: str) -> list[str]:
-    """Registered names of ``kind``: "solvers", "integrators", "scores" or "detectors"."""
-    if kind == "solvers":
-        from continuum.solve import SOLVERS
-
-        return list(SOLVERS)
-    if kind == "integrators":
-        from lattice import INTEGRATORS
-
-        return list(INTEGRATORS)
-    if kind == "scores":
-        from .scores import SCORES
-
-        return list(SCORES)
-    if kind == "detectors":
-        from .detect import DETECTORS
-
-        return list(DETECTORS)
-    raise ValueError(f"`kind` = {kind!r} is unknown; allowed: solvers, integrators, scores, "
-                     "detectors")
+__all__ = ["real", "resolve"]
 
 
 def real(name: str, value: object) -> float:

@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec", "builtin_scenes"]
+__all__ = ["SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec", "builtin_scenes", "names"]
 
 
 class SceneError(ValueError):
@@ -138,8 +138,6 @@ def _times(v):
 
 def _names(registry_name):
     def check(v):
-        from .registries import names
-
         allowed = names(registry_name)
         if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
             raise ValueError(f"a list of names from: {', '.join(allowed)}")
@@ -251,8 +249,6 @@ class Scene:
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "<dict>") -> Scene:
-        from .registries import names
-
         if not isinstance(data, dict):
             raise SceneError(f"{source}: a scene is a table of tables")
         tables = set(SCENE_SCHEMA) - {""} | {"solvers"}
@@ -461,3 +457,24 @@ def builtin_scenes() -> list[str]:
     folder = resources.files("compare.scenes")
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
+
+def names(kind: str) -> list[str]:
+    """Registered names of ``kind``: "solvers", "integrators", "scores" or "detectors"."""
+    if kind == "solvers":
+        from continuum.solve import SOLVERS
+
+        return list(SOLVERS)
+    if kind == "integrators":
+        from lattice import INTEGRATORS
+
+        return list(INTEGRATORS)
+    if kind == "scores":
+        from .scores import SCORES
+
+        return list(SCORES)
+    if kind == "detectors":
+        from .detect import DETECTORS
+
+        return list(DETECTORS)
+    raise ValueError(f"`kind` = {kind!r} is unknown; allowed: solvers, integrators, scores, "
+                     "detectors")

@@ -147,8 +147,7 @@ def continuum_cases(scene, times=None) -> list[ContinuumCase]:
     else:
         pairs = [(f"T={float(t):.4g}", float(t)) for t in np.atleast_1d(times)]
     with np.errstate(divide="ignore"):
-        states = np.array([0.0, a])
-        speeds = np.sqrt(p) * (d0 + states) ** ((p - 1) / 2)
+        speeds = flux.phi(np.array([0.0, a]))
     vmax = float(np.max(speeds[np.isfinite(speeds)]))
     out = []
     for name, t in pairs:

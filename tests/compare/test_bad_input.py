@@ -22,8 +22,7 @@ from hypothesis import strategies as st
 
 from compare import cli as compare_cli
 from compare.cli import main
-from compare.registries import names
-from compare.scene import SCENE_SCHEMA, Scene, SceneError, _toml
+from compare.scene import SCENE_SCHEMA, Scene, SceneError, _toml, names
 from continuum.solve import SOLVERS
 
 # Bounded and reproducible: the same examples on every machine and in CI.
