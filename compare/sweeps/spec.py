@@ -123,8 +123,6 @@ def axis_values(axis: str, spec, source: str = "<sweep>") -> tuple:
 def _check_axis_key(source, axis):
     table, _, key = axis.rpartition(".")
     if table in SCENE_SCHEMA and table and key in SCENE_SCHEMA[table]:
-        if table == "sweep":
-            _fail(source, f'[axes] "{axis}" is not allowed; a sweep point cannot be a sweep')
         return
     if table.startswith("solvers.") and key:
         return  # a solver option: checked when the points are built

@@ -79,7 +79,7 @@ def test_bad_axis_names_the_axis_value_and_allowed(spec, words):
 
 @pytest.mark.parametrize("text, words", [
     (SIX.replace('"material.p"', '"material.q"'), 'unknown key `q`'),
-    (SIX.replace('"material.p"', '"sweep.key"'), "cannot be a sweep"),
+    (SIX.replace('"material.p"', '"sweep.key"'), "is not a scene key"),  # no [sweep]
     (SIX.replace('"material.p"', '"nothing.p"'), "is not a scene key"),
     (SIX.replace("[1.5, 2.0, 3.0]", "[1.5, -2.0]"), "point 2 (p=-2, delta0=0.001)"),
     (SIX.replace('base = "fig3a"', 'base = "nope"'), "nope"),
