@@ -6,17 +6,10 @@ exceptions here are for computations that were asked something they cannot deliv
 stopped before its end time). All derive from :class:`ContinuumError`, so a caller
 (the CLI, a study) can catch the family in one clause.
 
-One name, one contract, in both packages: ``lattice`` and ``continuum`` each define
-:class:`NonFiniteError` ("a computed state or field held NaN or inf; the run raises
-instead of returning it, and says where: time and site or cell") and
-:class:`IncompleteRunError` ("a run ended before its last requested time without being
-asked to stop, e.g. a step budget or an adaptive integrator that gave up; the message
-names the time reached and the option to change"), each under the package's base
-(:class:`ContinuumError`, a ``RuntimeError``). They are two classes, not one, because the
-packages never import each other (the dependency rule, docs/design.md) and a third,
-shared package for two exception classes would be a dependency of its own; a caller
-that runs both (``compare``, the CLI) catches ``(lattice.LatticeError,
-continuum.ContinuumError)`` or the two classes of one name.
+:class:`NonFiniteError` and :class:`IncompleteRunError` share their names and their
+contract with ``lattice.errors`` (stated there, in its module docstring): two classes
+because the packages never import each other, one meaning, so a caller that runs both
+catches either by name.
 """
 
 from __future__ import annotations
