@@ -1,51 +1,58 @@
-"""compare: scenes, plans, runs, scores, reports and studies of lattice against continuum.
+"""hertzshock.compare: scenes, the plan, runs, alignment, scores, sweeps, studies, reports.
 
-The public API, importable from ``compare`` directly::
+The public API (``__all__``); all but the planner and the runner are loaded on first
+use, so that ``import compare`` stays cheap::
 
     import compare
 
-    scene = compare.Scene.load("fig1b")   # a built-in scene, or a TOML file
-    print(compare.plan(scene).describe())  # what would run (nothing runs)
-    result = compare.run(scene)            # a SceneResult
-    result.write("out/fig1b")              # report.md/html, scores.json, fields.nc, ...
+    result = compare.run("fig1b")          # plan the scene, execute the plan
+    result.write("out/fig1b")              # report.md, report.html, scores.json, ...
+    pl = compare.plan(compare.Scene.load("fig1b"))   # the resolved work, nothing run
     again = compare.load("out/fig1b")      # the same result, read back from the folder
 
-Sweeps (:func:`run_sweep`, :class:`Sweep`, :class:`SweepResult`), studies
-(:func:`converge`, :func:`work_precision`), alignment (:class:`Aligned`) and scores
-(:func:`evaluate`, :data:`SCORES`) are loaded on first use. ``compare.plan`` and
-``compare.run`` are the functions; their modules stay importable by name
-(``importlib.import_module("compare.run")``), as in :mod:`lattice`.
+This package imports ``lattice`` and ``continuum``; they never import it.
 """
 
 from __future__ import annotations
 
 import importlib
 
-from .loading import LoadError, load, redraw
+# ``plan`` and ``run`` are both a module and its function: bound here, once, so that the
+# package attribute is the function (a later ``import compare.run`` finds the module in
+# sys.modules and leaves the attribute alone).
 from .plan import Plan, plan
-from .result import SceneResult, ShockTimes
-from .run import run
-from .scene import Scene, SceneError, builtin_scenes
+from .run import execute, run
 
-#: Names loaded on first use: name -> module.
-_LAZY = {
-    "run_sweep": ".sweeps", "Sweep": ".sweeps", "SweepResult": ".sweeps",
-    "converge": ".studies", "work_precision": ".studies", "StudyResult": ".studies",
-    "Aligned": ".align", "evaluate": ".scores", "SCORES": ".scores",
-    "fields_dataset": ".netcdf",
+#: Public name -> the module that defines it (loaded on first use).
+_API = {
+    "Scene": "scene", "SceneError": "scene", "builtin_scenes": "scene",
+    "SceneResult": "result", "ShockTimes": "result",
+    "load": "loading", "redraw": "loading", "LoadError": "loading",
+    "fields_dataset": "netcdf", "SweepResult": "sweeps", "StudyResult": "studies",
+    "Aligned": "align", "align": "align",
+    "SCORES": "scores", "evaluate": "scores", "get_score": "scores",
+    "DETECTORS": "detect", "get_detector": "detect",
+    "Sweep": "sweeps", "run_sweep": "sweeps", "builtin_sweeps": "sweeps",
+    "converge": "studies", "work_precision": "studies",
+    "reproduce": "reproduce",
 }
 
-__all__ = ["LoadError", "Plan", "Scene", "SceneError", "SceneResult", "ShockTimes",
-           "builtin_scenes", "load", "plan", "redraw", "run", *sorted(_LAZY)]
+__all__ = [
+    "DETECTORS", "SCORES", "Aligned", "LoadError", "Plan", "Scene", "SceneError",
+    "SceneResult", "ShockTimes", "StudyResult", "Sweep", "SweepResult", "align",
+    "builtin_scenes", "builtin_sweeps", "converge", "evaluate", "execute", "fields_dataset",
+    "get_detector", "get_score", "load", "plan", "redraw", "reproduce", "run", "run_sweep",
+    "work_precision",
+]
 
 
 def __getattr__(name: str):
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'compare' has no attribute {name!r}")
+    if name not in _API:
+        raise AttributeError(f"module 'compare' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_API[name]}", __name__), name)
+    globals()[name] = value
+    return value
 
 
 def __dir__() -> list[str]:
-    return sorted({*globals(), *_LAZY})
+    return sorted(set(globals()) | set(__all__))

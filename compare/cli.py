@@ -276,7 +276,7 @@ def _methods(args) -> int:
     from continuum.solve import SOLVERS
     from lattice import INTEGRATORS
 
-    from .registries import names
+    from .scene import names
 
     rows = [{"family": "lattice integrator", "name": name,
              "order": getattr(cls, "order", None)} for name, cls in INTEGRATORS.items()]
@@ -329,7 +329,7 @@ def _list_scenes(args) -> int:
 def _run(args) -> int:
     from .cost import estimate
     from .plan import plan
-    from .run import run
+    from .run import execute
     from .scene import Scene
 
     if args.list:
@@ -340,20 +340,15 @@ def _run(args) -> int:
     out = None if args.dry_run else _out(args.out)  # before the scene: a bad --out first
     scene = _budget(Scene.load(args.scene), args)
     if args.dry_run:
-        lines = []
-        for pt in scene.points():
-            pl = plan(pt)
-            lines += [*pl.describe(), estimate(pl).describe()]
+        pl = plan(scene)  # the planner refuses here as run does
+        lines = [*pl.describe(), estimate(pl).describe()]
         _emit(args, lines, "\n".join(lines))
         return 0
-    if scene.is_sweep:
-        raise ValueError(f"{args.scene}: a sweep scene; use `hertzshock sweep` (or "
-                         "--dry-run to see its points)")
     with _locked(args):
-        replaced = _same_scene(out, scene, args.force)
-        plan(scene)  # refused (budget, geometry) before the run starts
+        pl = plan(scene)  # refused (budget, geometry) before the run starts
+        replaced = _same_scene(out, pl.scene, args.force)  # the resolved scene it writes
         log.info("running scene %s into %s", scene.name, out)
-        result = run(scene)
+        result = execute(pl)
         paths = result.write(out)
     for stage, seconds in result.timings.items():
         log.info("%s: %.2f s", stage, seconds)
@@ -532,7 +527,7 @@ def _add_sweep(sub) -> None:
                        description="Run a sweep: one stored record per point (run again, "
                                    "only the missing points are computed), summaries in "
                                    "--out.")
-    w.add_argument("sweep", help="a sweep file, or a scene with [sweep] (e.g. fig3a)")
+    w.add_argument("sweep", help="a sweep file, or a built-in sweep (e.g. fig3a)")
     w.add_argument("--out", required=True, help="output folder (records and summaries)")
     w.add_argument("--workers", type=_positive_int, default=None,
                    help="processes (default: the cores; 1 runs in this process)")

@@ -7,7 +7,7 @@ wall-time guess; :func:`check` refuses a plan over its :class:`Limits` with a
 :func:`compare.plan.plan` calls :func:`check` on every plan, so a scene that cannot
 finish is refused in milliseconds, before any array of its size exists.
 
-The lattice step is the one :func:`lattice.simulate` takes (:func:`lattice.time_step`:
+The lattice step is the one :func:`lattice.simulate` takes (:func:`lattice.resolve_step`:
 the integrator's safety fraction of its stability limit ``h omega_max``, or the scene's
 ``dt``), computed on the real initial state when the chain has at most
 :data:`EXACT_SITES` beads and from the pulse's peak strain otherwise.  The wall time is
@@ -188,16 +188,17 @@ def _lattice_step(pl):
     """(integrator name, its step, force evaluations per step) for the plan's chain."""
     import numpy as np
 
-    from lattice import INTEGRATORS, Chain, Hertz, State, time_step
+    from lattice import INTEGRATORS, Chain, Hertz, State, resolve_step
 
     s = pl.scene
     opts = s.solvers.get("lattice", {"integrator": "auto", "dt": None})
     fx = s.effects
     if pl.sites <= EXACT_SITES:
-        from .bridge import lattice_setup
+        from .bridge import build_chain, initial_state
 
         with np.errstate(over="ignore", invalid="ignore", under="ignore"):
-            chain, state = lattice_setup(s, pl)
+            chain = build_chain(s, pl.sites)
+            state = initial_state(s, chain, pl.center)
     else:  # the peak strain on a short chain with the same law, masses and effects
         law = Hertz(p=s.p, delta0=s.delta0, contact_loss=fx["contact_loss"])
         masses = None if fx["masses"] is None else np.resize(np.array(fx["masses"]), 64)
@@ -208,7 +209,8 @@ def _lattice_step(pl):
         state = (State.striker(chain, fx["striker"]["velocity"], 0) if fx["striker"]
                  else State.from_strain(chain, y0))
     with np.errstate(over="ignore", invalid="ignore"):
-        name, dt = time_step(chain, state, opts["integrator"], opts["dt"])
+        integ, dt = resolve_step(chain, state, opts["integrator"], opts["dt"])
+        name = integ.name
     cls = INTEGRATORS[name]
     stages = len(cls.a) if dt is not None else 12  # DOP853: 12 stages a step
     return name, dt, stages, float(np.min(chain.mass))

@@ -21,7 +21,7 @@ from importlib import resources
 from pathlib import Path
 
 __all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec",
-           "builtin_scenes", "parse_toml", "read_input"]
+           "builtin_scenes", "names", "parse_toml", "read_input"]
 
 #: Largest scene or sweep file read, in bytes (the built-in scenes are about 1 KB).
 MAX_FILE_BYTES = 1 << 20
@@ -206,8 +206,6 @@ def _times(v):
 
 def _names(registry_name):
     def check(v):
-        from .registries import names
-
         allowed = names(registry_name)
         if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
             raise ValueError(f"a list of names from: {', '.join(allowed)}")
@@ -247,13 +245,6 @@ def _piston(v):
     return {"velocity": _number(0, lo_open=True)(v["velocity"])}
 
 
-def _values(v):
-    if isinstance(v, list) and v and all(isinstance(x, int | float) and not isinstance(x, bool)
-                                          and math.isfinite(x) for x in v):
-        return tuple(float(x) for x in v)
-    raise ValueError("a non-empty list of finite numbers")
-
-
 def _masses(v):
     if isinstance(v, list | tuple) and v and all(isinstance(x, int | float)
                                                  and not isinstance(x, bool)
@@ -279,6 +270,11 @@ def _steps(v):
         raise ValueError("a number of steps >= 1")
     return int(v)
 
+#: Sub-bead phases of the initial pulse every lattice-continuum score is taken over by
+#: default (docs/scores.md: the spread of 4 phases is within a few per cent of that of
+#: 16, at 4 times the lattice cost of the scored times).
+PHASES = 4
+
 
 #: table -> key -> (check, default).  The one description of a scene file.
 SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
@@ -296,9 +292,6 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
     "effects": {"contact_loss": (_boolean, True), "damping": (_number(0, 100), 0.0),
                 "masses": (_optional(_masses), None), "striker": (_optional(_striker), None),
                 "piston": (_optional(_piston), None)},
-    "sweep": {"key": (_optional(_choice("material.p", "material.delta0", "initial.eps",
-                                        "initial.a", "initial.b")), None),
-              "values": (_optional(_values), None)},
     "outputs": {"profile_times": (_optional(_times), None),
                 "spacetime": (_boolean, False),
                 "shock_time": (_shock_output, False),
@@ -306,7 +299,8 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
                 "resolution": (_number(0, 1e6, lo_open=True), 0.5),
                 "theta": (_optional(_number(0, 1, lo_open=True, hi_open=True)), None),
                 "scores": (_names("scores"), ()),
-                "score_params": (_optional(_score_params), None)},
+                "score_params": (_optional(_score_params), None),
+                "phases": (_integer(1), PHASES)},
     # budgets checked before running (compare.cost; defaults there): bytes or "4 GiB"
     "limits": {"max_memory": (_optional(_size), None),
                "max_steps": (_optional(_steps), None)},
@@ -331,7 +325,6 @@ class Scene:
     effects: dict = field(default_factory=dict)
     solvers: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
-    sweep: dict = field(default_factory=dict)
     limits: dict = field(default_factory=dict)
     source: str = "<dict>"
 
@@ -352,8 +345,6 @@ class Scene:
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "<dict>") -> Scene:
-        from .registries import names
-
         if not isinstance(data, dict):
             raise SceneError(f"{source}: a scene is a table of tables")
         tables = set(SCENE_SCHEMA) - {""} | {"solvers"}
@@ -367,7 +358,7 @@ class Scene:
             raise SceneError(f"{source}: `{key}` = {top[key]!r} is not allowed; allowed: "
                              f"a table [{key}]")
         out = {"source": source, **_table(source, "", top, SCENE_SCHEMA[""])}
-        for table in ("material", "initial", "chain", "effects", "outputs", "sweep", "limits"):
+        for table in ("material", "initial", "chain", "effects", "outputs", "limits"):
             out[table] = _table(source, table, data.get(table, {}), SCENE_SCHEMA[table])
         solvers = data.get("solvers", {"lattice": {}})
         allowed = ["lattice", *names("solvers")]
@@ -391,17 +382,6 @@ class Scene:
 
     def _check_consistency(self):
         p, fx = self.material["p"], self.effects
-        if (self.sweep["key"] is None) != (self.sweep["values"] is None):
-            raise SceneError(f"{self.source}: [sweep] needs both `key` and `values`")
-        if self.sweep["key"] is not None:  # each value is checked as its key would be
-            table, key = self.sweep["key"].split(".")
-            for v in self.sweep["values"]:
-                try:
-                    SCENE_SCHEMA[table][key][0](v)
-                except ValueError as exc:
-                    raise SceneError(f"{self.source}: [sweep] values = "
-                                     f"{list(self.sweep['values'])!r} is not allowed; allowed: "
-                                     f"values of {table}.{key}: {exc} (got {v!r})") from None
         if not fx["contact_loss"] and p != round(p):
             raise SceneError(f"{self.source}: [effects] contact_loss = false needs an integer "
                              f"p (the bonded law), got [material] p = {p!r}")
@@ -446,19 +426,6 @@ class Scene:
         return self.initial["eps"]
 
     @property
-    def is_sweep(self) -> bool:
-        return self.sweep["key"] is not None
-
-    def points(self) -> list[Scene]:
-        """The scenes of a sweep, one per value (a plain scene is its own only point)."""
-        if not self.is_sweep:
-            return [self]
-        key = self.sweep["key"]
-        return [self.replace(**{key: v, "sweep.key": None, "sweep.values": None,
-                                "name": f"{self.name}[{key.split('.')[-1]}={v:g}]"})
-                for v in self.sweep["values"]]
-
-    @property
     def continuum_methods(self) -> tuple[str, ...]:
         return tuple(k for k in self.solvers if k != "lattice")
 
@@ -471,8 +438,6 @@ class Scene:
                                     for t in self.outputs["profile_times"]]
         for k in ("detectors", "scores"):
             out[k] = list(out[k])
-        if d["sweep"]["values"] is not None:
-            d["sweep"]["values"] = list(d["sweep"]["values"])
         if d["effects"]["masses"] is not None:
             d["effects"]["masses"] = list(d["effects"]["masses"])
         return d
@@ -481,9 +446,9 @@ class Scene:
         """The resolved scene as TOML (every default made explicit)."""
         d = self.to_dict()
         lines = [f"name = {_toml(d['name'])}", f"description = {_toml(d['description'])}"]
-        for table in ("material", "initial", "chain", "effects", "outputs", "sweep", "limits"):
+        for table in ("material", "initial", "chain", "effects", "outputs", "limits"):
             items = [f"{k} = {_toml(v)}" for k, v in d[table].items() if v is not None]
-            if items or table not in ("sweep", "limits"):
+            if items or table != "limits":
                 lines += [f"\n[{table}]", *items]
         if not d["solvers"]:  # no solver at all, not the default lattice
             lines.append("\n[solvers]")
@@ -515,7 +480,7 @@ def _toml(v) -> str:
     if isinstance(v, list | tuple):
         return "[" + ", ".join(_toml(x) for x in v) + "]"
     if isinstance(v, dict):
-        return "{ " + ", ".join(f"{k} = {_toml(x)}" for k, x in v.items()) + " }"
+        return "{ " + ", ".join(f"{_key(k)} = {_toml(x)}" for k, x in v.items()) + " }"
     raise TypeError(f"cannot write {v!r} as TOML")
 
 
@@ -598,3 +563,24 @@ def builtin_scenes() -> list[str]:
     folder = resources.files("compare.scenes")
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
+
+def names(kind: str) -> list[str]:
+    """Registered names of ``kind``: "solvers", "integrators", "scores" or "detectors"."""
+    if kind == "solvers":
+        from continuum.solve import SOLVERS
+
+        return list(SOLVERS)
+    if kind == "integrators":
+        from lattice import INTEGRATORS
+
+        return list(INTEGRATORS)
+    if kind == "scores":
+        from .scores import SCORES
+
+        return list(SCORES)
+    if kind == "detectors":
+        from .detect import DETECTORS
+
+        return list(DETECTORS)
+    raise ValueError(f"`kind` = {kind!r} is unknown; allowed: solvers, integrators, scores, "
+                     "detectors")

@@ -5,6 +5,11 @@ exceptions here are for computations that were asked something they cannot deliv
 (characteristics past breaking, non-finite values, a violated CFL bound, a run that
 stopped before its end time). All derive from :class:`ContinuumError`, so a caller
 (the CLI, a study) can catch the family in one clause.
+
+:class:`NonFiniteError` and :class:`IncompleteRunError` share their names and their
+contract with ``lattice.errors`` (stated there, in its module docstring): two classes
+because the packages never import each other, one meaning, so a caller that runs both
+catches either by name.
 """
 
 from __future__ import annotations
@@ -46,7 +51,8 @@ class BreakingError(ContinuumError):
 
 
 class NonFiniteError(ContinuumError):
-    """A computed field contains NaN or infinite values."""
+    """A computed field contains NaN or infinite values (the shared contract in the
+    module docstring; ``lattice.NonFiniteError`` is its twin)."""
 
 
 class CFLError(ContinuumError):
@@ -66,7 +72,8 @@ class UnboundedSpeedError(CFLError, ValueError):
 
 
 class IncompleteRunError(ContinuumError):
-    """A time integration stopped before reaching its requested end time."""
+    """A time integration stopped before reaching its requested end time (the shared
+    contract in the module docstring; ``lattice.IncompleteRunError`` is its twin)."""
 
 
 class ContactLossError(ContinuumError):

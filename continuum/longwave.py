@@ -281,6 +281,10 @@ class LongWave(Solver):
     theta: float | None = None
 
     name: ClassVar[str] = "longwave_pypde"
+    model: ClassVar[str] = "long_wave"
+    takes: ClassVar[frozenset[str]] = frozenset({"theta", "eps"})
+    boundaries: ClassVar[tuple[str, ...]] = ("outflow", "periodic")
+    step_budget: ClassVar[int] = 200_000
     order: ClassVar[float] = 2
     requires: ClassVar[tuple[str, ...]] = ("pde",)
 
@@ -294,7 +298,7 @@ class LongWave(Solver):
         c = self.cfl
         if isinstance(c, bool) or not isinstance(c, int | float) or not 0 < c <= 1:
             raise ValueError(f"`cfl` = {c!r} is out of range; allowed: 0 < cfl <= 1")
-        if self.boundary not in ("outflow", "periodic"):
+        if self.boundary not in self.boundaries:
             raise ValueError(f"`boundary` = {self.boundary!r} is unknown; allowed: "
                              "'outflow', 'periodic'")
         _check_initial_velocity(self.initial_velocity)

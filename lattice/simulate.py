@@ -22,7 +22,7 @@ from .integrators import Auto, Composition, get_integrator
 from .laws import Hertz
 from .state import State
 
-__all__ = ["MAX_STEPS", "LatticeRun", "RunStats", "simulate", "stability_bound", "time_step"]
+__all__ = ["MAX_STEPS", "LatticeRun", "RunStats", "resolve_step", "simulate", "stability_bound"]
 
 #: Steps between two finiteness checks of a fixed-step run.
 CHECK_EVERY = 4096
@@ -342,28 +342,6 @@ def _fixed_step(integ, chain: Chain, state: State) -> float | None:
     return step
 
 
-def time_step(chain: Chain, state: State, integrator="auto", dt=None) -> tuple[str, float | None]:
-    """The integrator :func:`simulate` runs and the step it takes from ``state``.
-
-    The same rule as :func:`simulate` (``"auto"`` resolved, the default step within the
-    stability and dashpot limits), without running anything: for cost estimates.
-
-    Returns
-    -------
-    (str, float or None)
-        The integrator's name and its step (None for an adaptive integrator).
-
-    Raises
-    ------
-    ValueError
-        When :func:`simulate` would refuse the step.
-    """
-    integ = get_integrator(integrator, dt)
-    if isinstance(integ, Auto):
-        integ = integ.choose(chain, state)
-    return integ.name, _fixed_step(integ, chain, state)
-
-
 def _check_times(times) -> np.ndarray:
     try:
         if times is None or isinstance(times, str | bytes):
@@ -386,6 +364,31 @@ def _check_times(times) -> np.ndarray:
         raise ValueError(f"`times` must be strictly increasing; allowed: times[{i + 1}] > "
                          f"times[{i}], got {float(t[i + 1])!r} after {float(t[i])!r}")
     return t
+
+
+def resolve_step(chain: Chain, state: State, integrator="auto", dt=None):
+    """The integrator and the time step :func:`simulate` uses for ``chain`` from ``state``.
+
+    ``"auto"`` is replaced by the method it chooses; a fixed-step method without ``dt``
+    gets its safety fraction of the stability limit. A planner calls this to state (and
+    check) the step before any run; ``simulate`` calls it too, so both refuse alike.
+
+    Returns
+    -------
+    (Integrator, float or None)
+        The concrete integrator and its step (None for an adaptive method).
+
+    Raises
+    ------
+    ValueError
+        No stable step exists, ``dt`` is beyond the stability limit, or the damping
+        sub-step is unstable.
+    """
+    state.check_against(chain)
+    integ = get_integrator(integrator, dt)
+    if isinstance(integ, Auto):
+        integ = integ.choose(chain, state)
+    return integ, _fixed_step(integ, chain, state)
 
 
 def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, record=None,
@@ -439,10 +442,7 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     state.check_against(chain)
     times = _check_times(times)
     max_steps = check.integer("max_steps", max_steps, 1, 2**62)
-    integ = get_integrator(integrator, dt)
-    if isinstance(integ, Auto):
-        integ = integ.choose(chain, state)
-    step = _fixed_step(integ, chain, state)
+    integ, step = resolve_step(chain, state, integrator, dt)
 
     end = float(times[-1])
     landings = {float(t) for t in times}

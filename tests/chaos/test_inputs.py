@@ -18,7 +18,7 @@ from compare.plan import plan
 from compare.scene import MAX_FILE_BYTES, Scene, SceneError
 from compare.sweeps import Sweep
 from continuum import Flux, Sech, shock_time
-from lattice import Chain, Hertz, State, time_step
+from lattice import Chain, Hertz, State, resolve_step
 
 #: The issue's requests that planned runs which cannot finish: TOML -> key named.
 OVER_BUDGET = {
@@ -73,7 +73,8 @@ def test_limits_raise_the_budget_and_the_estimate_is_the_simulated_step():
     from compare.bridge import lattice_setup
 
     chain, state = lattice_setup(run_scene, pl)
-    name, dt = time_step(chain, state)
+    integ, dt = resolve_step(chain, state)
+    name = integ.name
     assert (estimate.integrator, estimate.dt) == (name, dt)
     assert estimate.steps == pytest.approx(100.0 / dt, rel=1e-12)
     with pytest.raises(cost.BudgetError, match=r"over the budget 10"):
@@ -90,7 +91,7 @@ def test_damping_100_takes_the_step_auto_chose():
     from compare.bridge import lattice_setup
 
     chain, state = lattice_setup(scene, pl)
-    _, dt = time_step(chain, state)
+    _, dt = resolve_step(chain, state)
     assert dt * 100 <= 0.5
 
 
