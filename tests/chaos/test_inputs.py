@@ -69,11 +69,7 @@ def test_limits_raise_the_budget_and_the_estimate_is_the_simulated_step():
     scene = Scene.from_toml(text)
     pl = plan(scene)
     estimate = cost.estimate(pl)
-    run_scene = Scene.from_toml(text)
-    from compare.bridge import lattice_setup
-
-    chain, state = lattice_setup(run_scene, pl)
-    integ, dt = resolve_step(chain, state)
+    integ, dt = resolve_step(pl.chain, pl.state)
     name = integ.name
     assert (estimate.integrator, estimate.dt) == (name, dt)
     assert estimate.steps == pytest.approx(100.0 / dt, rel=1e-12)
@@ -88,10 +84,7 @@ def test_limits_raise_the_budget_and_the_estimate_is_the_simulated_step():
 def test_damping_100_takes_the_step_auto_chose():
     scene = Scene.from_toml("[effects]\ndamping = 100\n[outputs]\nprofile_times = [1]\n")
     pl = plan(scene)
-    from compare.bridge import lattice_setup
-
-    chain, state = lattice_setup(scene, pl)
-    _, dt = resolve_step(chain, state)
+    _, dt = resolve_step(pl.chain, pl.state)
     assert dt * 100 <= 0.5
 
 

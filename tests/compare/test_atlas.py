@@ -146,13 +146,13 @@ scores = ["l1"]
 
 
 def test_step_scene_sets_up_the_chain_and_the_continuum_alike():
-    from compare.bridge import initial_profile, lattice_setup
+    from compare.bridge import initial_profile
     from compare.plan import plan
     from compare.scene import Scene
 
     scene = Scene.from_toml(STEP, source="step.toml")
     pl = plan(scene)
-    chain, state = lattice_setup(scene, pl)
+    chain, state = pl.chain, pl.state
     data = riemann_data(1.5, 0.5, 0.5, 0.0)
     assert state.kind == "riemann"
     assert state.piston_velocity == pytest.approx(data.velocity, rel=1e-14)

@@ -10,7 +10,6 @@ import xarray as xr
 
 from compare import figures
 from compare.align import align, align_arrays
-from compare.bridge import continuum_setup
 from compare.report import onset_sentences
 from compare.run import run
 from compare.scene import Scene, SceneError
@@ -72,9 +71,8 @@ def test_onset_of_a_run_is_on_the_record_with_its_tolerance_from_the_scene(monke
     linf = get_score("linf")
     run_ = result.lattice
     k = int(np.flatnonzero(np.isclose(run_.record_t, rec["t"]))[0])
-    flux, profile, grid_for = continuum_setup(scene, result.plan, run_.n.size,
-                                              int(run_.n[0]))
-    field = solve(flux, profile, grid_for(4), [run_.record_t[k - 1], run_.record_t[k]],
+    job = result.plan.jobs["lax_oleinik"]
+    field = solve(job.flux, job.profiles[0], job.grid, [run_.record_t[k - 1], run_.record_t[k]],
                   method="lax_oleinik", sample="centers")
     al = align(type("R", (), {"t": run_.record_t[k - 1:k + 1], "n": run_.n,
                               "strain": run_.record_strain[k - 1:k + 1]})(), field, 1.0,
