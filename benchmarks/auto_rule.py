@@ -21,7 +21,7 @@ most 1.5 on every case.
 
 Run from the repository root (prints a markdown table and the summary)::
 
-    python benchmarks/auto_rule.py [--quick] [--json FILE]
+    hertzshock bench auto-rule [--quick] [--json FILE]
 """
 
 from __future__ import annotations

@@ -209,7 +209,10 @@ def _lattice_step(pl):
         state = (State.striker(chain, fx["striker"]["velocity"], 0) if fx["striker"]
                  else State.from_strain(chain, y0))
     with np.errstate(over="ignore", invalid="ignore"):
-        integ, dt = resolve_step(chain, state, opts["integrator"], opts["dt"])
+        try:
+            integ, dt = resolve_step(chain, state, opts["integrator"], opts["dt"])
+        except ValueError as exc:  # worded as the planner words it (one refusal)
+            raise SceneError(f"{s.source}: [solvers.lattice] {exc}") from None
         name = integ.name
     cls = INTEGRATORS[name]
     stages = len(cls.a) if dt is not None else 12  # DOP853: 12 stages a step

@@ -42,8 +42,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._registry import real
 from .dispersive import leading_peaks
+from .registries import real
 
 __all__ = ["DSWEdges", "EdgeFit", "FanEdges", "fit_edge", "measure_dsw", "measure_fan",
            "trailing_edge"]

@@ -144,6 +144,10 @@ def unflatten(attrs: dict, prefix: str) -> dict:
 _MISSING = object()
 
 
+#: Suffix of the variable that keeps each table record's key order.
+ORDER = "__keys"
+
+
 def table_variables(name: str, records: list, long_name: str) -> dict:
     """Variables ``<name>_<key>`` over the dimension ``<name>``, one per key of the
     ``records`` (dicts), the key also in the attribute ``column`` (a name that would
@@ -184,6 +188,10 @@ def table_variables(name: str, records: list, long_name: str) -> dict:
             var = f"{name}_{key}_{i}"
         taken.add(var.lower())
         out[var] = ((name,), data, attrs)
+    # each record's own key order (records with other keys interleave their columns)
+    out[f"{name}{ORDER}"] = ((name,), np.array([json.dumps([str(k) for k in r])
+                                                for r in records], dtype=str),
+                             {"long_name": f"{long_name}: the record's keys in order"})
     return out
 
 
@@ -195,7 +203,7 @@ def read_table(ds, name: str) -> list[dict]:
     records: list[dict] = [{} for _ in range(size)]
     head = f"{name}_"
     for var in ds.data_vars:
-        if not var.startswith(head) or ds[var].dims != (name,):
+        if not var.startswith(head) or ds[var].dims != (name,) or var == f"{name}{ORDER}":
             continue
         da = ds[var]
         key = str(da.attrs.get("column", var[len(head):]))
@@ -217,6 +225,10 @@ def read_table(ds, name: str) -> list[dict]:
             else:
                 cell = str(v) if isinstance(v, str | np.str_) else float(v)
             records[i][key] = cell
+    if f"{name}{ORDER}" in ds:
+        orders = [json.loads(str(v)) for v in ds[f"{name}{ORDER}"].values]
+        records = [{k: r[k] for k in order if k in r} for r, order in zip(records, orders,
+                                                                         strict=True)]
     return records
 
 

@@ -1,6 +1,7 @@
 """Onset on the space-time record, every subset of [outputs] writes a report, sweeps of
 scores by profile-time index, and what the studies' charts carry."""
 
+import importlib
 import itertools
 import math
 
@@ -55,7 +56,7 @@ def test_onset_of_a_synthetic_pair_is_found_within_the_resolution(departure):
 
 
 def test_onset_of_a_run_is_on_the_record_with_its_tolerance_from_the_scene(monkeypatch):
-    import compare.run as runner
+    runner = importlib.import_module("compare.run")  # the module (compare.run is the function)
 
     scene = _scene({"profile_times": ["0.5 Ts", "2 Ts"], "scores": ["linf", "onset"],
                     "score_params": {"onset": {"tolerance": 0.03}}, "resolution": 1.0})

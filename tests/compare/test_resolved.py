@@ -7,6 +7,7 @@ import json
 import pytest
 
 from compare.cli import main
+from compare.cost import estimate
 from compare.plan import plan
 from compare.run import execute, run
 from compare.scene import Scene, SceneError, builtin_scenes
@@ -141,7 +142,8 @@ def test_dry_run_refuses_what_run_refuses_with_the_same_message(name, tmp_path, 
 def test_dry_run_and_run_plan_every_builtin_scene_alike(name, capsys):
     assert main(["run", name, "--dry-run", "--json"]) == 0
     lines = json.loads(capsys.readouterr().out)
-    assert lines == plan(Scene.load(name)).describe()
+    pl = plan(Scene.load(name))
+    assert lines == [*pl.describe(), estimate(pl).describe()]
 
 
 def test_caveats_of_physics_the_continuum_does_not_model(tmp_path):
