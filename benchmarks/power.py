@@ -1,4 +1,4 @@
-"""Benchmarks of the power kernel's targets, as JSON lines (``benchmarks/run.py`` reduces
+"""Benchmarks of the power kernel's targets, as JSON lines (``hertzshock bench all`` reduces
 them to ratios; ``hertzshock bench power [--quick]`` prints them).
 
 Every ratio divides two throughputs measured side by side in this process, in
