@@ -177,8 +177,10 @@ def test_dispersive_model_sees_the_oscillations_the_first_order_ones_miss():
     the lattice's (1 %); the p-system and the Burgers reduction have no oscillation."""
     from compare.scene import Scene
 
+    # one phase: the fronts are read off the stated centre's run, the scores' spread
+    # over sub-bead phases (three more long-wave runs) is not what this test checks
     scene = Scene.load("dsw").replace(**{"outputs.profile_times": [0.0, "1 Ts", "2 Ts"],
-                                         "outputs.spacetime": False})
+                                         "outputs.spacetime": False, "outputs.phases": 1})
     rows = _dsw_rows(scene)
     lattice, model = rows["lattice"], rows["longwave_pypde"]
     assert model["lead_speed"] == pytest.approx(lattice["lead_speed"], rel=0.01)
