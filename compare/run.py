@@ -27,6 +27,12 @@ __all__ = ["ShockWatch", "execute", "robust_records", "run"]
 SPREAD_KEYS = ("min", "max", "phases")
 
 
+def _one_phase(record: dict) -> dict:
+    """``record`` as a robust record of one phase: its value is its own range."""
+    return {**record, **dict(zip(SPREAD_KEYS, (record["value"], record["value"], 1),
+                                 strict=True))}
+
+
 class ShockWatch:
     """A ``stop`` event for :func:`lattice.simulate`: true once every detector tripped."""
 
@@ -160,7 +166,7 @@ def _onset_on_record(pl: Plan, run, timings: dict) -> list:
         rec, last = found[m]
         row = {"method": m, **records_to_table([rec], nan=math.nan)[0],
                "on": "record", "resolution": pl.record, "until": float(record_t[last])}
-        records.append({**row, "min": row["value"], "max": row["value"], "phases": 1})
+        records.append(_one_phase(row))
     timings["onset"] = spent
     return records
 
@@ -209,8 +215,7 @@ def robust_records(per_phase: list[list[dict]]) -> list[dict]:
 def _scores(pl: Plan, runs: list, fields: list) -> tuple[dict, list]:
     aligned, records = _phase_scores(pl, runs[0], fields[0])
     if len(runs) == 1:
-        return aligned, [{**r, "min": r["value"], "max": r["value"], "phases": 1}
-                         for r in records]
+        return aligned, [_one_phase(r) for r in records]
     per_phase = [records] + [_phase_scores(pl, r, f)[1] for r, f in zip(runs[1:], fields[1:],
                                                                        strict=True)]
     return aligned, robust_records(per_phase)
