@@ -1,34 +1,27 @@
-r"""Derive the tables and coefficients of the power kernel (``_power.py``) and check its
-two copies.
+r"""Derive the constants of the power kernel (``_power.py``) and check its two copies.
 
-The kernel computes :math:`x^p = \exp(p \log x)` with one table lookup in each step
-(``docs/kernels.md`` states the method and the bound).  Everything it uses is derived
-here, in exact rational arithmetic (``fractions``) or in 60-digit decimal arithmetic
-(``decimal``, whose ``ln`` and ``exp`` are correctly rounded), then rounded to doubles:
+The kernel computes :math:`x^p = \exp(p \log x)` without tables (``docs/kernels.md``
+states the method and the bound).  Every constant it uses is derived here, in exact
+rational arithmetic (``fractions``) or in 60-digit decimal arithmetic (``decimal``,
+whose ``ln`` and ``exp`` are correctly rounded), then rounded to doubles:
 
-* **log table** (``LOG_TABLE_BITS = 8``: 256 entries).  ``x = 2^k z`` with the bits of
-  ``z`` in ``[OFF, OFF + 2^52)``, so ``z`` in :math:`[0.7077, 1.4154)`; bits 44..51 of
-  ``bits(z) - OFF`` pick the entry ``i``, whose interval of ``z`` has width ``2^-9``
-  below 1 and ``2^-8`` above.  Entry ``i`` holds ``invc`` (a multiple of ``2^-8`` below
-  1, of ``2^-9`` above, chosen to minimise :math:`|z \cdot invc - 1|` over the
-  interval) and :math:`-\log(invc)` as ``logc_hi + logc_lo`` (``logc_hi`` a multiple of
-  ``2^-43``).  Then ``r = z invc - 1`` is a multiple of ``2^-61`` below ``2^-8`` in
-  modulus, hence **exact** in a double (one ``fma``); :func:`log_table_check` verifies
-  it entry by entry.  The entry that holds ``z = 1`` has ``invc = 1``, ``logc = 0``
-  (``OFF`` puts 1 a third into it, so that it reaches ``1/768`` either side), so that
-  ``log x`` near 1 is ``log1p(r)`` without cancellation.
-* **log polynomial**: :math:`\log(1 + r) = r + \sum_{n=2}^{7} (-1)^{n+1} r^n / n`
-  (Taylor), :math:`|r| \le r_{max} = 0.0034`; the remainder of the alternating
-  series is below :math:`r_{max}^8 / (8 (1 - r_{max}))` absolute.
-* **exp table** (``EXP_TABLE_BITS = 7``): :math:`2^{i/128}` as ``t_hi + t_lo``,
-  ``i = 0..127``; :math:`e^y = 2^{e}\, 2^{i/128} e^r` with ``n = 128 e + i =
-  rint(y 128 / ln 2)``, :math:`|r| \le \ln 2 / 256`.
-* **exp polynomial**: :math:`e^r - 1 = r + \sum_{n=2}^{5} r^n / n!` (Taylor); the
-  relative remainder is below :math:`\frac{r^6}{6!\,(1 - r/7)} e^{r}`.
-* :math:`\ln 2 = ` ``LN2_HI + LN2_LO`` (``LN2_HI``: 32 significant bits) and
-  :math:`\ln 2 / 128 = ` ``EXP_LN2N_HI + EXP_LN2N_LO`` (35 bits), so that
-  ``k * LN2_HI + logc_hi`` (``|k| <= 1075``) and ``n * EXP_LN2N_HI`` (``|n| < 2^18``)
-  are exact.
+* **log reduction**: ``x = 2^k m`` with the bits of ``m`` in ``[OFF, OFF + 2^52)``,
+  ``OFF`` the bits of :math:`\sqrt{1/2}` rounded down, so ``m`` in
+  :math:`[\sqrt{1/2}, \sqrt 2)`; ``f = m - 1`` (exact) and
+  :math:`s = f / (2 + f) = \tanh(\log(m) / 2)`, :math:`|s| \le s_{max} = 3 - 2\sqrt 2
+  = 0.1716`.
+* **log series**: :math:`\log m = 2\,\mathrm{atanh}(s) = 2s + \sum_{n=1}^{10}
+  \frac{2}{2n+1} s^{2n+1}`, truncated after :math:`s^{21}`; the remainder is below
+  :math:`\frac{2 s^{23}}{23 (1 - s^2)}` absolute.  The leading coefficient ``2/3`` is a
+  double-double (``ATANH_C3_HI + ATANH_C3_LO``): its term is the largest correction.
+* **exp reduction**: :math:`e^y = 2^{e}\, 2^{j/4}\, e^r` with ``n = 4 e + j =
+  rint(4 y / ln 2)``, :math:`|r| \le \ln 2 / 8`; :math:`2^{j/4}` (``j = 0..3``) as
+  double-doubles, selected without a table lookup.
+* **exp series**: :math:`e^r - 1 = r + \sum_{n=2}^{10} r^n / n!` (Taylor); the relative
+  remainder is below :math:`\frac{r^{11}}{11!\,(1 - r/12)} e^{r}`.
+* :math:`\ln 2 = ` ``LN2_HI + LN2_LO`` (``LN2_HI``: 42 significant bits) and
+  :math:`\ln 2 / 4 = ` ``LN2_4_HI + LN2_4_LO`` (40 bits), so that ``k * LN2_HI``
+  (``|k| <= 1075``) and ``n * LN2_4_HI`` (``|n| < 2^13``) are exact.
 
 :func:`error_budget` adds up the rounding and truncation errors of the whole kernel
 into a bound in ulps; :func:`report` prints it.
@@ -51,29 +44,23 @@ from decimal import Context, Decimal
 from fractions import Fraction
 from pathlib import Path
 
-__all__ = ["EXP_DEGREE", "EXP_TABLE_BITS", "LOG_DEGREE", "LOG_TABLE_BITS", "OFF",
-           "P_MAX", "coefficients", "error_budget", "log_table", "log_table_check",
-           "render", "report", "sync", "truncation_bounds"]
+__all__ = ["ATANH_TERMS", "EXP_DEGREE", "EXP_N", "OFF", "P_MAX", "coefficients",
+           "error_budget", "render", "report", "s_max", "sync", "truncation_bounds"]
 
-#: log table: 2**LOG_TABLE_BITS entries, picked by the top bits of z's mantissa.
-LOG_TABLE_BITS = 8
-#: exp table: 2**EXP_TABLE_BITS entries 2**(i / 2**EXP_TABLE_BITS).
-EXP_TABLE_BITS = 7
-#: Degree of the Taylor polynomial of log1p(r).
-LOG_DEGREE = 7
+#: Terms of the atanh series after 2s: s^3 ... s^(2 ATANH_TERMS + 1).
+ATANH_TERMS = 10
 #: Degree of the Taylor polynomial of exp(r).
-EXP_DEGREE = 5
+EXP_DEGREE = 10
+#: exp reduction: 2**(j / EXP_N), j = 0 .. EXP_N - 1.
+EXP_N = 4
 #: The exponent range the error budget is stated for (the kernel's callers: (0, 50]).
 P_MAX = 50.0
 
-_ONE_BITS = 0x3FF0000000000000
-_SHIFT = 52 - LOG_TABLE_BITS  # bits of bits(z) - OFF that index the log table
-#: Bits of the smallest reduced argument z: 1.0 lies a third into its interval (the
-#: interval reaches 1/768 either side of 1) and z starts near sqrt(1/2).
-OFF = _ONE_BITS - (2 << _SHIFT) // 3 - 149 * (1 << _SHIFT)
-_K_MAX = 1075  # |k| of x = 2**k z over the doubles (subnormals: k down to -1075)
+#: Bits of the smallest reduced argument m: sqrt(1/2) rounded down.
+OFF = 0x3FE6A09E667F3BCC
+_K_MAX = 1075  # |k| of x = 2**k m over the doubles (subnormals: k down to -1075)
 _Y_MAX = 745.2  # |p log x| beyond which the result is 0 or inf (below 2**-1075 ...)
-_U = Fraction(1, 2**53)  # unit roundoff
+_Y_CLAMP = 1400.0  # the kernel clamps |y_hi| here (results beyond over/underflow)
 
 _CTX = Context(prec=60)
 BEGIN = "# BEGIN GENERATED COEFFICIENTS (lattice/_power_coefficients.py)\n"
@@ -97,104 +84,61 @@ def _dec(q: Fraction) -> Decimal:
     return _CTX.divide(Decimal(q.numerator), Decimal(q.denominator))
 
 
-def _split(value: Decimal, quantum: Fraction | None = None) -> tuple[float, float]:
-    """``value`` as ``hi + lo``: ``hi`` nearest double (or nearest multiple of
-    ``quantum``), ``lo`` the nearest double to the rest."""
-    if quantum is None:
-        hi = float(value)
-    else:
-        hi = float(round(Fraction(value) / quantum) * quantum)  # exact: few bits
-    return hi, float(_CTX.subtract(value, Decimal(hi)))
+def _split(value: Fraction, bits: int) -> tuple[float, float]:
+    """``value`` as ``hi + lo``: ``hi`` rounded to ``bits`` significant bits, ``lo`` the
+    nearest double to the rest."""
+    e = math.floor(math.log2(value))
+    q = Fraction(2) ** (e + 1 - bits)
+    hi = round(value / q) * q  # exact in a double: `bits` <= 53 significant bits
+    return float(hi), float(value - hi)
 
 
-def log_table() -> list[dict]:
-    """The log table's entries with their intervals (exact ends) and invc choice."""
-    step = 1 << _SHIFT
-    entries = []
-    for i in range(2**LOG_TABLE_BITS):
-        a = Fraction(_double(OFF + i * step))
-        b = Fraction(_double(OFF + (i + 1) * step - 1))
-        if a <= 1 <= b:
-            invc = Fraction(1)
-        else:
-            q = Fraction(1, 2**8) if b < 1 else Fraction(1, 2**9)  # see log_table_check
-            mid = 2 / (a + b) / q
-            cands = [Fraction(math.floor(mid) + d) * q for d in (-1, 0, 1, 2)]
-            invc = min(cands, key=lambda c: max(abs(a * c - 1), abs(b * c - 1)))
-        rmax = max(abs(a * invc - 1), abs(b * invc - 1))
-        logc = _CTX.minus(_CTX.ln(_dec(invc)))
-        hi, lo = _split(logc, Fraction(1, 2**43))
-        entries.append({"a": a, "b": b, "invc": invc, "rmax": rmax,
-                        "logc_hi": hi, "logc_lo": lo})
-    return entries
-
-
-def log_table_check(entries: list[dict] | None = None) -> Fraction:
-    """Verify that ``r = z * invc - 1`` is exact in a double for every ``z`` of every
-    entry, and return the largest ``|r|``.
-
-    ``z < 1`` is a multiple of ``2^-53`` and ``invc`` (> 1 there) of ``2^-8``; ``z >= 1``
-    a multiple of ``2^-52`` and ``invc`` (< 1) of ``2^-9``: either way ``r`` is a
-    multiple of ``2^-61``, and ``|r| < 2^-8`` makes it fewer than 53 bits.  Also that
-    ``|logc_hi| > |r|`` wherever ``invc != 1``, so that the kernel's fast two-sum
-    ``t_hi + r`` (``t_hi = k ln2_hi + logc_hi``) is exact: for ``k != 0``,
-    ``|t_hi| >= ln 2 - 0.35``.
-    """
-    entries = log_table() if entries is None else entries
-    for i, e in enumerate(entries):
-        if not e["rmax"] < Fraction(1, 2**8):
-            raise ValueError(f"log table entry {i}: |r| reaches {float(e['rmax'])}")
-        ulps = ([Fraction(1, 2**53)] if e["a"] < 1 else []) + (
-            [Fraction(1, 2**52)] if e["b"] >= 1 else [])
-        if any((ulp * e["invc"] * 2**61).denominator != 1 for ulp in ulps):
-            raise ValueError(f"log table entry {i}: z * invc is not a multiple of 2^-61")
-        if e["invc"] != 1 and not abs(Fraction(e["logc_hi"])) > e["rmax"]:
-            raise ValueError(f"log table entry {i}: |logc_hi| <= |r| (the fast two-sum "
-                             "t_hi + r needs |t_hi| >= |r| where t_hi != 0)")
-        if (Fraction(e["logc_hi"]) * 2**43).denominator != 1:
-            raise ValueError(f"log table entry {i}: logc_hi is not a multiple of 2^-43")
-    return max(e["rmax"] for e in entries)
+def s_max() -> Fraction:
+    """The largest ``|s| = |m - 1| / (m + 1)`` over the reduction interval (exact ends)."""
+    lo, hi = Fraction(_double(OFF)), Fraction(_double(OFF + 2**52 - 1))
+    return max(abs(m - 1) / (m + 1) for m in (lo, hi))
 
 
 def coefficients() -> dict[str, object]:
-    """The generated constants, by name, as doubles (tables as tuples of rows)."""
+    """The generated constants, by name, as doubles."""
     ln2 = _ln2()
-    hi = Fraction(math.floor(ln2 * 2**32), 2**32)  # 32 significant bits (ln2 in [1/2, 1))
-    n_exp = 2**EXP_TABLE_BITS
-    ln2n = ln2 / n_exp
-    hin = Fraction(round(ln2n * 2**42), 2**42)  # 35 significant bits (ln2/128 ~ 2^-7.5)
+    ln2_hi, ln2_lo = _split(ln2, 42)
+    ln2_4_hi, ln2_4_lo = _split(ln2 / EXP_N, 40)
     ln2_dec = _dec(ln2)
-    exp_rows = []
-    for i in range(n_exp):
-        t = _CTX.exp(_CTX.multiply(_dec(Fraction(i, n_exp)), ln2_dec))
-        exp_rows.append(_split(t))
-    log_rows = [(float(e["invc"]), e["logc_hi"], e["logc_lo"]) for e in log_table()]
+    t_hi, t_lo = [], []
+    for j in range(EXP_N):
+        t = Fraction(_CTX.exp(_CTX.multiply(_dec(Fraction(j, EXP_N)), ln2_dec)))
+        t_hi.append(float(t))
+        t_lo.append(float(t - Fraction(float(t))))
+    c3_hi = float(Fraction(2, 3))
     return {
-        "_LOG1P": tuple(float(Fraction((-1) ** (n + 1), n)) for n in range(2, LOG_DEGREE + 1)),
+        "_ATANH_C3_HI": c3_hi,
+        "_ATANH_C3_LO": float(Fraction(2, 3) - Fraction(c3_hi)),
+        "_ATANH": tuple(float(Fraction(2, 2 * n + 1)) for n in range(2, ATANH_TERMS + 1)),
         "_EXPM1": tuple(float(Fraction(1, math.factorial(n))) for n in range(2, EXP_DEGREE + 1)),
-        "_LN2_HI": float(hi),
-        "_LN2_LO": float(ln2 - hi),
-        "_LN2N_HI": float(hin),
-        "_LN2N_LO": float(ln2n - hin),
-        "_INV_LN2N": float(1 / ln2n),
+        "_LN2_HI": ln2_hi,
+        "_LN2_LO": ln2_lo,
+        "_LN2_4_HI": ln2_4_hi,
+        "_LN2_4_LO": ln2_4_lo,
+        "_INV_LN2_4": float(EXP_N / ln2),
+        "_EXP2_HI": tuple(t_hi),
+        "_EXP2_LO": tuple(t_lo),
         "_LOG_OFF": OFF,
-        "_LOG_TABLE": tuple(log_rows),
-        "_EXP_TABLE": tuple(exp_rows),
     }
 
 
 def truncation_bounds() -> dict[str, float]:
-    """Truncation bounds of the two series (absolute for log(1 + r), relative for
-    exp(r)) and the reduced arguments' ranges."""
-    r_log = float(log_table_check())
-    d = LOG_DEGREE + 1
-    log_abs = r_log**d / (d * (1 - r_log))
-    # |r| <= ln2/256 (rint), plus the rounding of y * 128/ln2 (|n| < 2**18) and |y_lo|
-    r_exp = math.log(2.0) / 2 ** (EXP_TABLE_BITS + 1) * (1 + 2.0**-30) + 2.0**-40
+    """Truncation bounds of the two series (absolute for log m, relative for exp(r))
+    and the reduced arguments' ranges."""
+    s = float(s_max())
+    d = 2 * ATANH_TERMS + 3
+    log_abs = 2 * s**d / (d * (1 - s * s))
+    # |r| <= ln2/8 (rint), plus the rounding of y * 4/ln2 (|n| < 2**13) and |y_lo|
+    r_exp = math.log(2.0) / (2 * EXP_N) * (1 + 2.0**-38) + 2.0**-40
     d = EXP_DEGREE + 1
     exp_rel = r_exp**d / math.factorial(d) / (1 - r_exp / (d + 1)) * math.exp(r_exp)
     return {"log_m_absolute": log_abs, "exp_r_relative": exp_rel,
-            "r_log_max": r_log, "r_exp_max": r_exp}
+            "s_max": s, "r_exp_max": r_exp}
 
 
 def error_budget(p_max: float = P_MAX) -> dict[str, float]:
@@ -207,20 +151,26 @@ def error_budget(p_max: float = P_MAX) -> dict[str, float]:
     """
     u = 2.0**-53
     b = truncation_bounds()
-    r, rl = b["r_exp_max"], b["r_log_max"]
-    # log x = (t_hi + r) + lo: t_hi and r exact, the TwoSum exact; rounded: the
-    # polynomial r^2 P(r) (three roundings of a term below r^2/2 + r^3/3), lo's two
-    # additions (|lo| <= r^2/2 + u |hi| + |t_lo|), t_lo's fma, the tables' lo parts
-    poly = rl**2 / 2 * (1 + rl)
-    t_lo = _K_MAX * 2.0**-32 + 2.0**-44
-    log_abs = (b["log_m_absolute"] + 3 * u * poly + 2 * u * (poly + t_lo)
-               + u * t_lo + u * 2.0**-44 + _K_MAX * u * 2.0**-32)
-    log_rel = 2 * u * u  # l_hi + l_lo vs hi + lo: exact; y_lo's roundings below
-    y_abs = p_max * log_abs + _Y_MAX * (log_rel + 2 * u * u)
-    # exp: r rounded once (u |r|); q = r + r^2 P(r): r^2, P, the fma (u |q| (1 + 2 r));
-    # s = t_hi q + t_lo by fma (u |s| <= u t (q + u)); t_lo (u^2 t); all over e^r t >= (1 - r) t
-    q = r + r * r / 2 * (1 + r)
-    exp_rel = (u * r + u * q * (1 + 2 * r) + u * (q + u) + u * u) / (1 - r)
+    s, r = b["s_max"], b["r_exp_max"]
+    z = s * s
+    # log m = 2 s_hi + lo: s = s_hi + s_lo within 16 u^2 s (the quotient's and the
+    # residual's roundings, tests/lattice/test_power.py checks it exactly);
+    # lo = 2/3 s^3 + 2 s_lo (1 + z) + s^5 Q(z) + tail
+    cubic = 2 * s**3 / 3
+    tail = 2 * s**5 / 5 / (1 - z)
+    lo = cubic + tail + 4 * u * s
+    log_abs = (b["log_m_absolute"]
+               + 2 / (1 - z) * 16 * u * u * s  # the quotient's double-double error
+               + 2 * (2 * u * s) * z * z / (1 - z)  # s_lo's terms beyond 2 s_lo (1 + z)
+               + 6 * u * tail  # the tail polynomial's roundings (four levels, the products)
+               + 4 * u * u * cubic  # the cubic's product errors, carried by fma
+               + 3 * u * (lo + u * _K_MAX)  # lo's sum, the two-sum's carry, k LN2_LO's fma
+               + _K_MAX * u * 2.0**-42)  # LN2_LO's own rounding
+    y_abs = p_max * log_abs + _Y_MAX * 2 * u * u
+    # exp: r rounded once (u |r|); q = e^r - 1 = r + r^2 P(r): r^2, P (four levels), the
+    # fma (u |q|); w = t_hi q + t_lo by fma (u |w| <= u t (q + u)); all over e^r t
+    q = math.expm1(r)
+    exp_rel = (u * r + 4 * u * (q - r) + u * q + u * (q + u) + u * u) / (1 - r)
     terms = {
         "final rounding": 0.5,
         "exp truncation": b["exp_r_relative"] / u,
@@ -235,11 +185,7 @@ def render() -> str:
     """The generated block, exactly as it stands in ``_power.py``."""
     lines = [BEGIN]
     for name, value in coefficients().items():
-        if isinstance(value, tuple) and isinstance(value[0], tuple):
-            lines.append(f"{name} = (\n")
-            lines.extend("    (" + ", ".join(repr(v) for v in row) + "),\n" for row in value)
-            lines.append(")\n")
-        elif isinstance(value, tuple):
+        if isinstance(value, tuple):
             lines.append(f"{name} = (\n")
             lines.extend(f"    {v!r},\n" for v in value)
             lines.append(")\n")
@@ -254,8 +200,8 @@ def render() -> str:
 def report() -> str:
     """Truncation bounds and the error budget, for a reader (the block: :func:`render`)."""
     b = truncation_bounds()
-    lines = [f"# log(1 + r) truncation <= {b['log_m_absolute']:.3g} (absolute, "
-             f"|r| <= {b['r_log_max']:.6f})",
+    lines = [f"# log m truncation <= {b['log_m_absolute']:.3g} (absolute, "
+             f"|s| <= {b['s_max']:.6f})",
              f"# exp(r) truncation <= {b['exp_r_relative']:.3g} (relative, "
              f"|r| <= {b['r_exp_max']:.6f})",
              "# error budget, ulps (normal results):"]

@@ -4,6 +4,7 @@ the two copies and the generated coefficients."""
 
 from __future__ import annotations
 
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -59,33 +60,38 @@ def test_power_error_bound_over_the_full_range(p):
     assert _ulp_error(x, p) <= P.BOUND_ULP
 
 
-def _log_table_points() -> np.ndarray:
-    """Both ends and the middle of every log-table interval of ``z``, in five binades."""
-    step = 1 << (52 - (P._INVC.size.bit_length() - 1))
-    i = np.arange(P._INVC.size, dtype=np.int64)
-    bits = np.concatenate([P._LOG_OFF + i * step, P._LOG_OFF + (i + 1) * step - 1,
-                           P._LOG_OFF + i * step + step // 2])
-    z = bits.view(np.float64)
-    return np.concatenate([np.ldexp(z, k) for k in (-1000, -1, 0, 1, 500)])
+def _reduction_points() -> np.ndarray:
+    """Both ends and the middle of the log's reduction interval of ``m`` (where ``|s|``
+    is largest and smallest), next to ``m = 1``, in every binade from the subnormals to
+    the largest doubles (``x = 2^k m``)."""
+    off = P._LOG_OFF
+    top = off + (1 << 52) - 1
+    one = np.float64(1.0).view(np.int64)
+    bits = np.array([off, off + 1, top - 1, top, one - 1, one + 1, one - 3, one + 3,
+                     (off + top) // 2], dtype=np.int64)
+    m = bits.view(np.float64)
+    k = np.arange(-1074, 1024)
+    x = np.ldexp(m[None, :], k[:, None]).ravel()
+    return x[(x > 0) & np.isfinite(x)]
 
 
 @pytest.mark.parametrize("p", [0.7, 1.37, 13.7, 50.0])
-def test_power_error_bound_on_every_log_table_entry(p):
-    x = _log_table_points()
-    z_bits = x.view(np.int64) - P._LOG_OFF
-    entries = (z_bits >> (52 - (P._INVC.size.bit_length() - 1))) & (P._INVC.size - 1)
-    assert np.unique(entries).size == P._INVC.size  # every entry, both ends
+def test_power_error_bound_at_the_ends_of_the_log_reduction(p):
+    x = _reduction_points()
+    m_bits = x[x >= TINY].view(np.int64)
+    z = (m_bits - P._LOG_OFF) & ((1 << 52) - 1)  # bits of m above OFF
+    assert z.min() == 0 and z.max() == (1 << 52) - 1  # both ends, in every binade
     assert _ulp_error(x, p) <= P.BOUND_ULP
 
 
 @pytest.mark.parametrize("p", [0.7, 1.37, 13.7])
-def test_power_error_bound_on_every_exp_table_entry(p):
-    """y = p log x at every 2**(j/128) entry, near both ends of its interval, over
-    results from 2**-1000 to 2**1000 (x finite; the entry: the reference's
-    rint(128 y / ln 2))."""
-    n_tab = P._T_HI.size
+def test_power_error_bound_on_every_exp_reduction_entry(p):
+    """y = p log x at every 2**(j/4) the exp step selects, near both ends of its
+    interval, over results from 2**-1000 to 2**1000 (x finite; the entry: the
+    reference's rint(4 y / ln 2) mod 4)."""
+    n_tab = len(P._EXP2_HI)
     e_max = int(min(1000, 700 * p / np.log(2.0)))  # x = exp(y / p) stays finite
-    j = np.arange(-e_max * n_tab, e_max * n_tab, 7)  # 7 is prime to 128: every residue
+    j = np.arange(-e_max * n_tab, e_max * n_tab, 7)  # 7 is prime to 4: every residue
     y = np.concatenate([j + d for d in (-0.499, 0.0, 0.499)]) * np.log(2.0) / n_tab
     x = np.exp(y / p)
     with np.errstate(divide="ignore"):
@@ -175,7 +181,11 @@ def test_the_generated_coefficients_are_current_in_both_copies():
     assert render() in text
     c = coefficients()
     assert c["_LN2_HI"] + c["_LN2_LO"] == pytest.approx(np.log(2.0), rel=1e-16)
-    assert float(c["_LN2_HI"]).hex().endswith("00000p-1")  # 32 bits: j * LN2_HI exact
+    # k * LN2_HI exact for |k| <= 1075 < 2**11, n * LN2_4_HI for |n| < 2**13: both are
+    # multiples of 2**-42 (LN2_HI has 42 significant bits, LN2_4_HI, below 1/4, 40)
+    assert (Fraction(c["_LN2_HI"]) * 2**42).denominator == 1
+    assert c["_LN2_4_HI"] + c["_LN2_4_LO"] == pytest.approx(np.log(2.0) / 4, rel=1e-16)
+    assert (Fraction(c["_LN2_4_HI"]) * 2**42).denominator == 1
 
 
 def test_sync_detects_a_stale_copy(tmp_path):
@@ -184,8 +194,8 @@ def test_sync_detects_a_stale_copy(tmp_path):
         (tmp_path / rel).write_text((ROOT / rel).read_text())
     other = tmp_path / "continuum/_power.py"
     text = other.read_text()
-    assert "    0.2,\n" in text  # the coefficient 1/5 of log1p (another double next)
-    other.write_text(text.replace("    0.2,\n", "    0.20000000000000004,\n"))
+    assert "    0.4,\n" in text  # the coefficient 2/5 of atanh (another double next)
+    other.write_text(text.replace("    0.4,\n", "    0.4000000000000001,\n"))
     with pytest.raises(ValueError, match="stale"):
         sync(tmp_path)
     sync(tmp_path, write=True)
@@ -199,3 +209,31 @@ def test_truncation_bounds_are_below_the_kernel_bound():
     b = truncation_bounds()
     assert 50 * b["log_m_absolute"] < 0.1 * 2.0**-53
     assert b["exp_r_relative"] < 0.1 * 2.0**-53
+
+
+def test_the_log_reduction_is_a_double_double_quotient():
+    """``s_hi + s_lo`` is ``(m - 1) / (m + 1)`` within ``16 u^2 |s|`` (the bound the error
+    budget uses), at the interval's ends, next to 1 and at random ``m``, exactly in
+    rationals; and ``x = 2^k m`` is read off exactly."""
+    import numba as nb
+
+    @nb.njit
+    def reduce_all(x, s_hi, s_lo, k):
+        for i in range(x.size):
+            s_hi[i], s_lo[i], k[i] = P.log_reduce(x[i])
+
+    off, top = P._LOG_OFF, P._LOG_OFF + (1 << 52) - 1
+    one = np.float64(1.0).view(np.int64)
+    bits = np.concatenate([[off, off + 1, top - 1, top, one - 1, one + 1],
+                           _RNG.integers(off, top, 2000)]).astype(np.int64)
+    m = bits.view(np.float64)
+    x = np.concatenate([m, np.ldexp(m[:50], -1060), np.ldexp(m[:50], 1000)])
+    s_hi, s_lo, k = (np.empty(x.size) for _ in range(3))
+    reduce_all(x, s_hi, s_lo, k)
+    u = Fraction(1, 2**53)
+    for i in range(x.size):
+        mi = Fraction(x[i]) / Fraction(2) ** int(k[i])
+        assert Fraction(m[i % m.size]) == mi or i >= m.size  # the first block: k = 0
+        assert Fraction(m[0]) <= mi < 2 * Fraction(m[0])
+        s = (mi - 1) / (mi + 1)
+        assert abs(Fraction(s_hi[i]) + Fraction(s_lo[i]) - s) <= 16 * u * u * abs(s)
