@@ -22,11 +22,21 @@ descheduled process would otherwise count its neighbours' work.
 The machine's SIMD level decides what ``np.power`` costs (numpy's AVX-512 power is a
 vectorized routine, without it a scalar libm call per element): the record carries
 ``avx512`` so that the ``>= 3x np.power`` target is applied only where it is defined.
+On an AVX-512 machine, :func:`bench_avx2` also runs the kernel and Verlet records in a
+child process that sees an AVX2 machine without SVML: numba compiles for Haswell
+(``NUMBA_CPU_NAME``, ``NUMBA_CPU_FEATURES``) and numpy dispatches none of its AVX-512
+loops (``NPY_DISABLE_CPU_FEATURES``); those records carry ``emulated``.  The same
+core's scalar ``pow`` and 4-wide vectors stand in for an AVX2 CPU: a real one (an
+AMD EPYC, say) has other latencies, so these records are indicative.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Callable, Sequence
 
@@ -51,13 +61,31 @@ FV_REFERENCE = 3.0
 KERNEL_N = 65_536
 
 
-def avx512() -> bool:
-    """Whether numpy dispatches its AVX-512 (SKX) loops on this machine."""
+def _numpy_features() -> dict:
     try:
         from numpy._core._multiarray_umath import __cpu_features__ as feats
     except ImportError:  # numpy < 2
         from numpy.core._multiarray_umath import __cpu_features__ as feats
-    return bool(feats.get("AVX512_SKX", False))
+    return feats
+
+
+#: What the emulated AVX2 child sees: numba compiles for Haswell (AVX2, FMA; an empty
+#: feature string is not accepted, so Haswell's own), numpy skips its AVX-512 loops
+#: (numpy >= 2.4 groups them as X86_V4, older releases name them one by one).
+AVX2_ENV = {
+    "NUMBA_CPU_NAME": "haswell",
+    "NUMBA_CPU_FEATURES": "+64bit,+avx,+avx2,+fma,+sse,+sse2,+sse3,+ssse3,+sse4.1,+sse4.2,"
+                          "+popcnt,+bmi,+bmi2,+f16c,+lzcnt,+movbe,+cx16,+xsave,+fxsr",
+    "NPY_DISABLE_CPU_FEATURES": "X86_V4" if "X86_V4" in _numpy_features() else
+        "AVX512F AVX512CD AVX512_SKX AVX512_CLX AVX512_CNL AVX512_ICL AVX512_SPR",
+}
+
+
+def avx512() -> bool:
+    """Whether numpy dispatches its AVX-512 loops (vectorized ``np.power``) here: the
+    X86_V4 group of numpy >= 2.4, AVX512_SKX before."""
+    feats = _numpy_features()
+    return bool(feats.get("X86_V4", feats.get("AVX512_SKX", False)))
 
 
 def _rounds(work: dict, rounds: int) -> dict:
@@ -185,20 +213,52 @@ def bench_fv(rounds: int, steps: int) -> list[dict]:
     return out
 
 
-def run(quick: bool = False) -> list[dict]:
-    """Every record (``quick``: fewer rounds and sizes)."""
+def bench_avx2(quick: bool) -> list[dict]:
+    """The kernel and Verlet records from a child process that sees an AVX2 machine
+    without SVML (:data:`AVX2_ENV`; its own numba cache), each marked ``emulated``.
+    Nothing on a machine whose numpy has no AVX-512 loops: there the records above
+    already are the real thing."""
+    if not avx512():
+        return []
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, **AVX2_ENV, "NUMBA_CACHE_DIR": cache}
+        argv = [sys.executable, "-m", "benchmarks.power", "--only", "kernel,verlet"]
+        done = subprocess.run(argv + (["--quick"] if quick else []), env=env, check=True,
+                              capture_output=True, text=True)
+    records = [json.loads(line) for line in done.stdout.splitlines() if line.strip()]
+    tag = "AVX2 without SVML, emulated on this CPU (" + ", ".join(
+        f"{k}={v.split(',')[0]}" for k, v in AVX2_ENV.items() if k != "NUMBA_CPU_FEATURES") + ")"
+    return [{**r, "emulated": tag} for r in records]
+
+
+def run(quick: bool = False, only: Sequence[str] | None = None) -> list[dict]:
+    """Every record (``quick``: fewer rounds and sizes; ``only``: these groups of
+    ``kernel``, ``verlet``, ``integrators``, ``fv``, ``avx2``)."""
     rounds = 3 if quick else 7
     sizes = (1_000, 10_000) if quick else (1_000, 10_000, 100_000, 1_000_000)
-    return (bench_kernel(rounds) + bench_verlet(rounds) + bench_integrators(sizes, rounds)
-            + bench_fv(rounds, 20 if quick else 60))
+    groups = {"kernel": lambda: bench_kernel(rounds), "verlet": lambda: bench_verlet(rounds),
+              "integrators": lambda: bench_integrators(sizes, rounds),
+              "fv": lambda: bench_fv(rounds, 20 if quick else 60),
+              "avx2": lambda: bench_avx2(quick)}
+    out = []
+    for name in (groups if only is None else only):
+        out += groups[name]()
+    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the records as JSON lines; returns 0."""
     ap = parser("power", __doc__)
     ap.add_argument("--quick", action="store_true", help="fewer rounds and sizes")
+    ap.add_argument("--only", type=lambda v: v.split(","), default=None,
+                    help="comma-separated groups: kernel, verlet, integrators, fv, avx2 "
+                         "(default: all)")
     args = ap.parse_args(argv)
-    for record in run(quick=args.quick):
+    for record in run(quick=args.quick, only=args.only):
         print(json.dumps(record), flush=True)
     return 0
 
+
+
+if __name__ == "__main__":  # the emulated AVX2 child: python -m benchmarks.power
+    raise SystemExit(main())

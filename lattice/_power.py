@@ -303,9 +303,10 @@ def clipped_general_into(y, shift, p, scale, clip, keep_nan, out):
     NaN base gives NaN (else it is clipped to 0 like a negative one, the chain's rule).
     """
     _tune()
-    b1 = np.empty(_BLOCK)
-    b2 = np.empty(_BLOCK)
-    b3 = np.empty(_BLOCK)
+    buf = np.empty((3, _BLOCK))
+    b1 = buf[0]
+    b2 = buf[1]
+    b3 = buf[2]
     n = y.size
     for b in range(0, n, _BLOCK):
         yb = y[b:b + _BLOCK]

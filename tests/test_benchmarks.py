@@ -252,6 +252,29 @@ def test_reduce_power_kernel_targets(avx512):
     assert ratios["power.kernel_vs_x_sqrt_x.p1.37"].value == pytest.approx(0.2)
 
 
+def test_emulated_avx2_records_get_their_own_names_and_the_scalar_np_power_target():
+    """The AVX2 child's records (numpy without its AVX-512 loops) are named apart from
+    the machine's own and carry the >= 3x np.power bar."""
+    tag = "AVX2 without SVML, emulated on this CPU"
+    records = [{**r, "avx512": False, "emulated": tag} for r in _power_records(True)[:2]]
+    ratios = by_name(run.reduce_records({"power": _power_records(True) + records}))
+    own = ratios["power.verlet_vs_np_power.p1.37.N4096"]
+    emulated = ratios["power.verlet_vs_np_power.p1.37.N4096.avx2_emulated"]
+    assert own.target is None and emulated.target.text() == ">= 3"
+    assert tag in emulated.note and tag in ratios["power.kernel_vs_np_power.p1.37.avx2_emulated"].note
+    assert "power.verlet_vs_p1.5.p1.37.N4096.avx2_emulated" in ratios
+
+
+def test_the_emulated_avx2_environment_names_a_cpu_numba_and_numpy_know():
+    from benchmarks import power
+
+    env = power.AVX2_ENV
+    assert env["NUMBA_CPU_NAME"] == "haswell"
+    assert "+avx2" in env["NUMBA_CPU_FEATURES"] and "avx512" not in env["NUMBA_CPU_FEATURES"]
+    feats = power._numpy_features()
+    assert all(name in feats for name in env["NPY_DISABLE_CPU_FEATURES"].split())
+
+
 def test_wave_propagation_vs_fortran_target_is_two():
     ratios = by_name(run.reduce_records(synthetic_records()))
     assert ratios["fv.wave_propagation_vs_clawpack_fortran.p3"].target.text() == ">= 2"
