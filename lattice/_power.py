@@ -180,8 +180,8 @@ def log_reduce(x):
     d_lo = f - (d - 2.0)  # d + d_lo = m + 1 exactly: d - 2 is exact (Sterbenz)
     inv = 1.0 / d
     s_hi = f * inv
-    # s - s_hi = (f - s_hi (d + d_lo)) / (d + d_lo); the fma's residual is f s_hi's
-    # rounding, below 2 u |f|, so its own rounding costs 2 u^2 |f|
+    # s - s_hi = (f - s_hi (d + d_lo)) / (d + d_lo); f - s_hi d is below 2 u |f| (s_hi's
+    # two roundings), so the fma that forms it rounds it by at most 2 u^2 |f|
     s_lo = (_fma(-s_hi, d, f) - s_hi * d_lo) * inv
     return s_hi, s_lo, k
 

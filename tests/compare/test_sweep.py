@@ -290,7 +290,10 @@ def test_cli_sweep_exit_codes(tmp_path, capsys):
 
 def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
     path = tmp_path / "many.toml"
-    path.write_text(SIX.replace("[1.5, 2.0, 3.0]", "[1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0]"))
+    # 140 points: far more than finish between the second record and the signal, even
+    # when warm workers finish a point in a fraction of a second
+    path.write_text(SIX.replace("[1.5, 2.0, 3.0]", "[1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0]")
+                    .replace("num = 2", "num = 20"))
     out = tmp_path / "o"
     exe = Path(sys.executable).with_name("hertzshock")
     proc = subprocess.Popen([str(exe), "sweep", str(path), "--out", str(out), "--workers",
@@ -303,7 +306,7 @@ def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
     assert proc.returncode == 130, err
     assert "run the same command again to resume" in err and "Traceback" not in err
     stored = list(out.glob("records/[!.]*.json"))
-    assert 2 <= len(stored) < 14
+    assert 2 <= len(stored) < 140
     assert all(RecordStore(out).read(p.stem)[0] is not None for p in stored)
     assert not [p for p in out.rglob(".*")], "temporary files left behind"
 
