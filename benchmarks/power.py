@@ -32,6 +32,7 @@ AMD EPYC, say) has other latencies, so these records are indicative.
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import subprocess
@@ -39,6 +40,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numba as nb
 import numpy as np
@@ -220,44 +222,67 @@ def bench_avx2(quick: bool) -> list[dict]:
     already are the real thing."""
     if not avx512():
         return []
+    root = Path(__file__).resolve().parent.parent
+    argv = [sys.executable, "-m", "benchmarks.power", "--only", "kernel,verlet"]
     with tempfile.TemporaryDirectory() as cache:
-        env = {**os.environ, **AVX2_ENV, "NUMBA_CACHE_DIR": cache}
-        argv = [sys.executable, "-m", "benchmarks.power", "--only", "kernel,verlet"]
-        done = subprocess.run(argv + (["--quick"] if quick else []), env=env, check=True,
+        path = os.pathsep.join(filter(None, [str(root), os.environ.get("PYTHONPATH")]))
+        env = {**os.environ, **AVX2_ENV, "NUMBA_CACHE_DIR": cache, "PYTHONPATH": path}
+        done = subprocess.run(argv + (["--quick"] if quick else []), env=env, cwd=root,
                               capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"the emulated AVX2 benchmark failed (exit {done.returncode}): "
+                           + (done.stderr.strip().splitlines() or ["no message"])[-1])
     records = [json.loads(line) for line in done.stdout.splitlines() if line.strip()]
-    tag = "AVX2 without SVML, emulated on this CPU (" + ", ".join(
-        f"{k}={v.split(',')[0]}" for k, v in AVX2_ENV.items() if k != "NUMBA_CPU_FEATURES") + ")"
+    tag = (f"AVX2 without SVML, emulated on this CPU (NUMBA_CPU_NAME="
+           f"{AVX2_ENV['NUMBA_CPU_NAME']}, NPY_DISABLE_CPU_FEATURES="
+           f"{AVX2_ENV['NPY_DISABLE_CPU_FEATURES']})")
     return [{**r, "emulated": tag} for r in records]
 
 
+#: The groups of records ``run`` and ``--only`` know, in the order they run.
+GROUPS = ("kernel", "verlet", "integrators", "fv", "avx2")
+
+
 def run(quick: bool = False, only: Sequence[str] | None = None) -> list[dict]:
-    """Every record (``quick``: fewer rounds and sizes; ``only``: these groups of
-    ``kernel``, ``verlet``, ``integrators``, ``fv``, ``avx2``)."""
+    """Every record (``quick``: fewer rounds and sizes; ``only``: these of
+    :data:`GROUPS`)."""
     rounds = 3 if quick else 7
     sizes = (1_000, 10_000) if quick else (1_000, 10_000, 100_000, 1_000_000)
     groups = {"kernel": lambda: bench_kernel(rounds), "verlet": lambda: bench_verlet(rounds),
               "integrators": lambda: bench_integrators(sizes, rounds),
               "fv": lambda: bench_fv(rounds, 20 if quick else 60),
               "avx2": lambda: bench_avx2(quick)}
+    unknown = [g for g in (only or ()) if g not in groups]
+    if unknown:
+        raise ValueError(f"unknown benchmark group(s) {', '.join(unknown)}; "
+                         f"choose from {', '.join(GROUPS)}")
     out = []
-    for name in (groups if only is None else only):
+    for name in (GROUPS if only is None else only):
         out += groups[name]()
     return out
+
+
+def _groups(value: str) -> list[str]:
+    """``--only``'s comma-separated groups, each one of :data:`GROUPS`."""
+    names = [v.strip() for v in value.split(",") if v.strip()]
+    unknown = [v for v in names if v not in GROUPS]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(
+            f"unknown group(s) {', '.join(unknown) or repr(value)}; choose from "
+            f"{', '.join(GROUPS)}")
+    return names
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the records as JSON lines; returns 0."""
     ap = parser("power", __doc__)
     ap.add_argument("--quick", action="store_true", help="fewer rounds and sizes")
-    ap.add_argument("--only", type=lambda v: v.split(","), default=None,
-                    help="comma-separated groups: kernel, verlet, integrators, fv, avx2 "
-                         "(default: all)")
+    ap.add_argument("--only", type=_groups, default=None,
+                    help=f"comma-separated groups of {', '.join(GROUPS)} (default: all)")
     args = ap.parse_args(argv)
     for record in run(quick=args.quick, only=args.only):
         print(json.dumps(record), flush=True)
     return 0
-
 
 
 if __name__ == "__main__":  # the emulated AVX2 child: python -m benchmarks.power

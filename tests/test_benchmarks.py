@@ -261,7 +261,8 @@ def test_emulated_avx2_records_get_their_own_names_and_the_scalar_np_power_targe
     own = ratios["power.verlet_vs_np_power.p1.37.N4096"]
     emulated = ratios["power.verlet_vs_np_power.p1.37.N4096.avx2_emulated"]
     assert own.target is None and emulated.target.text() == ">= 3"
-    assert tag in emulated.note and tag in ratios["power.kernel_vs_np_power.p1.37.avx2_emulated"].note
+    kernel = ratios["power.kernel_vs_np_power.p1.37.avx2_emulated"]
+    assert tag in emulated.note and tag in kernel.note
     assert "power.verlet_vs_p1.5.p1.37.N4096.avx2_emulated" in ratios
 
 
@@ -275,6 +276,28 @@ def test_the_emulated_avx2_environment_names_a_cpu_numba_and_numpy_know():
     assert all(name in feats for name in env["NPY_DISABLE_CPU_FEATURES"].split())
 
 
+def test_the_power_bench_refuses_an_unknown_group():
+    from benchmarks import power
+
+    with pytest.raises(ValueError, match="unknown benchmark group.*kernal"):
+        power.run(quick=True, only=["kernal"])
+    with pytest.raises(SystemExit):
+        power.main(["--only", "kernel,nope"])
+
+
 def test_wave_propagation_vs_fortran_target_is_two():
     ratios = by_name(run.reduce_records(synthetic_records()))
     assert ratios["fv.wave_propagation_vs_clawpack_fortran.p3"].target.text() == ">= 2"
+
+
+@pytest.mark.slow
+def test_the_emulated_avx2_child_sees_no_avx512_and_its_records_are_marked():
+    """The child process behind the ``.avx2_emulated`` rows (a quick run, ~20 s): its
+    numpy has no AVX-512 loops, and every record says it was emulated."""
+    from benchmarks import power
+
+    if not power.avx512():
+        pytest.skip("this machine has no AVX-512: there is nothing to emulate")
+    records = power.bench_avx2(quick=True)
+    assert {r["bench"] for r in records} == {"power.kernel", "power.verlet"}
+    assert all(r["avx512"] is False and "emulated" in r["emulated"] for r in records)
