@@ -288,6 +288,14 @@ def test_cli_sweep_exit_codes(tmp_path, capsys):
     assert "--workers" in capsys.readouterr().err
 
 
+def _sigint_as_from_a_shell():
+    """In the child before exec: SIGINT at its default and unblocked, as an interactive
+    shell starts a command.  A test runner's worker process may hand down SIGINT ignored
+    or blocked (both survive exec), and then Ctrl-C never reaches the sweep."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
 def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
     path = tmp_path / "many.toml"
     # 140 points: far more than finish between the second record and the signal, even
@@ -297,7 +305,8 @@ def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
     out = tmp_path / "o"
     exe = Path(sys.executable).with_name("hertzshock")
     proc = subprocess.Popen([str(exe), "sweep", str(path), "--out", str(out), "--workers",
-                             "2"], stderr=subprocess.PIPE, text=True)
+                             "2"], stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_sigint_as_from_a_shell)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and len(list(out.glob("records/[!.]*.json"))) < 2:
         time.sleep(0.05)
