@@ -37,7 +37,7 @@ from benchmarks import hard_lattice_matrix as H
 from benchmarks import parser
 from lattice import INTEGRATORS, simulate
 from lattice.integrators import Auto, Composition, stays_smooth
-from lattice.simulate import omega_max
+from lattice.stability import omega_max
 
 FIXED = [n for n, cls in INTEGRATORS.items() if issubclass(cls, Composition)]
 #: Auto's time over the fastest integrator's at the same error: the target.

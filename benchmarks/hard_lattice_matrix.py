@@ -32,7 +32,7 @@ from benchmarks import parser
 from lattice import INTEGRATORS, Chain, Hertz, State, simulate
 from lattice.errors import LatticeError
 from lattice.integrators import Auto, Composition
-from lattice.simulate import omega_max, stability_bound
+from lattice.stability import omega_max, stability_bound
 
 P_VALUES = (0.2, 0.5, 0.9, 0.99, 1.01, 1.1, 1.5, 3.0, 5.0)
 D0_VALUES = (0.0, 1e-6, 1e-3, 1e-2, 1.0)

@@ -20,7 +20,7 @@ from .chain import BOUNDARIES, Chain
 from .errors import IncompleteRunError, NonFiniteError
 from .integrators import Composition
 from .laws import Hertz
-from .stability import omega_max, resolve_step, stability_bound  # noqa: F401 (their old home)
+from .stability import resolve_step
 from .state import State
 
 __all__ = ["MAX_STEPS", "LatticeRun", "RunStats", "simulate"]
