@@ -60,7 +60,6 @@ P_MAX = 50.0
 OFF = 0x3FE6A09E667F3BCC
 _K_MAX = 1075  # |k| of x = 2**k m over the doubles (subnormals: k down to -1075)
 _Y_MAX = 745.2  # |p log x| beyond which the result is 0 or inf (below 2**-1075 ...)
-_Y_CLAMP = 1400.0  # the kernel clamps |y_hi| here (results beyond over/underflow)
 
 _CTX = Context(prec=60)
 BEGIN = "# BEGIN GENERATED COEFFICIENTS (lattice/_power_coefficients.py)\n"
