@@ -243,6 +243,15 @@ def bench_avx2(quick: bool) -> list[dict]:
 GROUPS = ("kernel", "verlet", "integrators", "fv", "avx2")
 
 
+def _known(names: Sequence[str]) -> list[str]:
+    """``names`` if each is one of :data:`GROUPS` (and there is one), else ValueError."""
+    unknown = [g for g in names if g not in GROUPS]
+    if unknown or not names:
+        raise ValueError(f"unknown benchmark group(s) {', '.join(unknown) or '(none given)'}; "
+                         f"choose from {', '.join(GROUPS)}")
+    return list(names)
+
+
 def run(quick: bool = False, only: Sequence[str] | None = None) -> list[dict]:
     """Every record (``quick``: fewer rounds and sizes; ``only``: these of
     :data:`GROUPS`)."""
@@ -252,25 +261,18 @@ def run(quick: bool = False, only: Sequence[str] | None = None) -> list[dict]:
               "integrators": lambda: bench_integrators(sizes, rounds),
               "fv": lambda: bench_fv(rounds, 20 if quick else 60),
               "avx2": lambda: bench_avx2(quick)}
-    unknown = [g for g in (only or ()) if g not in groups]
-    if unknown:
-        raise ValueError(f"unknown benchmark group(s) {', '.join(unknown)}; "
-                         f"choose from {', '.join(GROUPS)}")
     out = []
-    for name in (GROUPS if only is None else only):
+    for name in (GROUPS if only is None else _known(only)):
         out += groups[name]()
     return out
 
 
 def _groups(value: str) -> list[str]:
-    """``--only``'s comma-separated groups, each one of :data:`GROUPS`."""
-    names = [v.strip() for v in value.split(",") if v.strip()]
-    unknown = [v for v in names if v not in GROUPS]
-    if unknown or not names:
-        raise argparse.ArgumentTypeError(
-            f"unknown group(s) {', '.join(unknown) or repr(value)}; choose from "
-            f"{', '.join(GROUPS)}")
-    return names
+    """``--only``'s comma-separated groups (:func:`_known`), as argparse wants it."""
+    try:
+        return _known([v.strip() for v in value.split(",") if v.strip()])
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -255,27 +255,28 @@ def _power_ratios(records: Iterable[dict]) -> list[Ratio]:
     for r in records:
         kind, p = r["bench"], r["p"]
         # records of the emulated AVX2 child (benchmarks/power.py's bench_avx2)
-        tag = ".avx2_emulated" if r.get("emulated") else ""
-        emulated = f"{r['emulated']}; " if r.get("emulated") else ""
+        emulated = r.get("emulated", "")
+        tag = ".avx2_emulated" if emulated else ""
         if kind == "power.verlet":
             n = int(r["N"])
             out.append(Ratio(name=f"power.verlet_vs_p{r['special_p']:g}.p{p:g}.N{n}{tag}",
                              value=_num(r["particle_steps_per_s"]) / _num(r["special_per_s"]),
-                             target=POWER_VS_SPECIAL, note=emulated.rstrip("; ")))
+                             target=POWER_VS_SPECIAL, note=emulated))
             simd = bool(r.get("avx512"))
             out.append(Ratio(
                 name=f"power.verlet_vs_np_power.p{p:g}.N{n}{tag}",
                 value=_num(r["particle_steps_per_s"]) / _num(r["np_power_per_s"]),
                 target=None if simd else POWER_VS_NP_POWER, better="higher",
                 note="AVX-512: numpy's power is vectorized, the 3x target is for machines "
-                     "without it" if simd else emulated.rstrip("; ")))
+                     "without it" if simd else emulated))
         elif kind == "power.kernel":
             for ref, label in (("np_power", "np.power"), ("x_sqrt_x", "x sqrt(x)")):
                 out.append(Ratio(
                     name=f"power.kernel_vs_{ref}.p{p:g}{tag}",
                     value=_num(r["kernel_per_s"]) / _num(r[f"{ref}_per_s"]),
                     target=None, better="higher",
-                    note=f"{emulated}the kernel alone / {label}, {r['n']} values"))
+                    note="; ".join(filter(None, [
+                        emulated, f"the kernel alone / {label}, {r['n']} values"]))))
         elif kind == "power.integrators":
             out.append(Ratio(
                 name=f"power.{r['integrator']}_vs_p1.5.p{p:g}.N{int(r['N'])}",
