@@ -221,7 +221,7 @@ def measure_rows(data, preds: dict, t, n, strain, origin: float) -> tuple[list[d
         reliable = _reliable(q, value, err, spread, scale)
         for name, pred in preds.items():
             target = getattr(pred, QUANTITIES[q])
-            rel = value / target - 1 if math.isfinite(target) and target != 0 else math.nan
+            rel = _rel(value, target)
             rows.append({"method": name, "quantity": q, "measured": value,
                          "stderr": err, "spread": spread, "predicted": target,
                          "rel_error": rel, "valid": bool(pred.valid),
@@ -330,7 +330,7 @@ def run_continuum_point(point: AtlasPoint, model: str) -> list[dict]:
     scale = max(data.c_left, data.c_right)
     for q, (value, err, spread) in measured.items():
         target = getattr(pred, QUANTITIES[q])
-        rel = value / target - 1 if math.isfinite(target) and target != 0 else math.nan
+        rel = _rel(value, target)
         rows.append({**base, "quantity": q, "measured": value, "stderr": err,
                      "spread": spread, "predicted": target, "rel_theory": rel,
                      "reliable": _reliable(q, value, err, spread, scale)})
@@ -379,22 +379,26 @@ def continuum_rows(plan: AtlasPlan = QUICK, workers: int = 1) -> list[dict]:
     return _rows_of(_run_continuum, jobs, workers)
 
 
-def _lattice_value(rows: list[dict], r: dict) -> tuple[float, bool]:
-    for x in rows:
-        if (x["p"], x["ratio"], x["wave"], x["quantity"]) == (r["p"], r["ratio"], r["wave"],
-                                                              r["quantity"]):
-            return x["measured"], x.get("reliable", True)
-    return math.nan, True
+def _rel(value: float, reference: float) -> float:
+    """``value / reference - 1``, NaN where the reference is not a finite non-zero."""
+    return value / reference - 1 if math.isfinite(reference) and reference != 0 else math.nan
+
+
+def _point_key(r: dict) -> tuple:
+    return r["p"], r["ratio"], r["wave"], r["quantity"]
 
 
 def with_lattice(rows: list[dict], cont: list[dict]) -> list[dict]:
     """The continuum rows with the chain's measured value of the same point and quantity
     (``"lattice"``, ``"lattice_reliable"``) and ``"rel_lattice"`` = model / lattice - 1."""
+    chain = {}
+    for x in rows:  # the first row of a point and quantity, as a scan would find it
+        chain.setdefault(_point_key(x), (x["measured"], x.get("reliable", True)))
     out = []
     for r in cont:
-        lat, ok = _lattice_value(rows, r)
-        rel = r["measured"] / lat - 1 if math.isfinite(lat) and lat != 0 else math.nan
-        out.append({**r, "lattice": lat, "lattice_reliable": ok, "rel_lattice": rel})
+        lat, ok = chain.get(_point_key(r), (math.nan, True))
+        out.append({**r, "lattice": lat, "lattice_reliable": ok,
+                    "rel_lattice": _rel(r["measured"], lat)})
     return out
 
 
