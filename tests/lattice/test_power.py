@@ -233,7 +233,8 @@ def test_the_log_reduction_is_a_double_double_quotient():
     u = Fraction(1, 2**53)
     for i in range(x.size):
         mi = Fraction(x[i]) / Fraction(2) ** int(k[i])
-        assert Fraction(m[i % m.size]) == mi or i >= m.size  # the first block: k = 0
+        if i < m.size:  # the first block is m itself: k = 0
+            assert mi == Fraction(m[i])
         assert Fraction(m[0]) <= mi < 2 * Fraction(m[0])
         s = (mi - 1) / (mi + 1)
         assert abs(Fraction(s_hi[i]) + Fraction(s_lo[i]) - s) <= 16 * u * u * abs(s)
