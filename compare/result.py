@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from .detect import ShockTimes  # noqa: F401 (an alias: the class lives in compare.detect)
+from .detect import ShockTimes
 
 __all__ = ["SceneResult"]
 

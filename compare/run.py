@@ -17,8 +17,9 @@ from types import SimpleNamespace
 import numpy as np
 
 from ._io import versions
+from .detect import ShockTimes
 from .plan import Plan, plan
-from .result import SceneResult, ShockTimes
+from .result import SceneResult
 from .scene import Scene
 
 __all__ = ["ShockWatch", "execute", "robust_records", "run"]
