@@ -30,6 +30,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from benchmarks import parser
+from benchmarks.run import machine
 from compare._io import atomic_path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -207,18 +208,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                       "numpy_rss_mib": numpy["rss_mib"],
                       "max_seconds": max(r["seconds"] for r in rows),
                       "max_rss_mib": max(r["rss_mib"] for r in rows),
-                      "load": os.getloadavg()[0], "cpu": _cpu()}))
+                      "load": os.getloadavg()[0], "cpu": machine()["cpu_model"]}))
     return 0
-
-
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "unknown"
 
 
 if __name__ == "__main__":
