@@ -18,18 +18,14 @@ PREDICTED_GREY = "0.55"
 DPI = 110
 
 
-def _is_reference(method: str) -> bool:
-    """The exact solution before breaking (the paper's red curve), by its capabilities."""
-    from continuum import SOLVERS
-
-    cls = SOLVERS.get(method)
-    return cls is not None and cls.exact and cls.before_breaking
-
-
 def method_colors(methods: Sequence[str]) -> dict[str, str]:
     """Colour of each continuum method: red for the exact solution before breaking
-    (``characteristics``; else the first), then :data:`PALETTE` in order."""
-    ordered = sorted(dict.fromkeys(methods), key=lambda m: not _is_reference(m))
+    (``characteristics``, the studies' reference before breaking; else the first), then
+    :data:`PALETTE` in order."""
+    from ..studies.cases import exact_references
+
+    reference = exact_references()["before"]
+    ordered = sorted(dict.fromkeys(methods), key=lambda m: m != reference)
     colors = {}
     for i, method in enumerate(ordered):
         colors[method] = "tab:red" if i == 0 else PALETTE[(i - 1) % len(PALETTE)]
