@@ -562,6 +562,9 @@ def write_atlas(out, quick: bool = True, workers: int = 1, continuum: bool = Fal
     with ``continuum``, also the continuum models' numerical waves
     (:func:`continuum_rows`: a section of ``atlas.md`` and ``"continuum"`` in
     ``atlas.json``)."""
+    from ._io import check_folder
+
+    check_folder(out, "atlas")  # refused before anything is run
     plan = QUICK if quick else FULL
     clock = time.perf_counter()
     rows = atlas(plan, workers=workers)
@@ -581,4 +584,4 @@ def write_atlas(out, quick: bool = True, workers: int = 1, continuum: bool = Fal
             if any(r["p"] == p and r["wave"] == wave for r in rows):
                 fig = figures.atlas_figure(rows, p, wave)
                 files[f"figures/atlas_p{p:g}_{wave}.png"] = figures.png_bytes(fig, dpi=90)
-    return write_folder(out, files, last=["atlas.json"])
+    return write_folder(out, files, last=["atlas.json"], kind="atlas")

@@ -12,6 +12,7 @@ never a traceback. ``-v`` / ``-q`` set the level of the ``lattice``, ``continuum
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import errno
 import importlib
@@ -185,6 +186,16 @@ def _locked(args):
     return lock_folder(_out(args.out), wait=args.wait)
 
 
+def _check(out: Path, kind: str, keep=()) -> None:
+    """Refuse, before any work, an ``--out`` this command may not replace: files
+    hertzshock did not write, another command's output (:func:`compare._io.check_folder`;
+    ``--force`` keeps the files and replaces the output). The writer checks again when
+    it writes."""
+    from ._io import check_folder
+
+    check_folder(out, kind, keep)
+
+
 def _bound_first(args) -> None:
     """Refuse a scene whose lattice part alone is over budget, before its continuum
     methods are checked (which imports the continuum, numba and scipy: ~2 s). Whatever
@@ -217,31 +228,32 @@ def _dumps(obj, indent=2) -> str:
 def _same_scene(out: Path, scene, force: bool) -> str | None:
     """Whether ``scene``'s report may go into ``out``; what it replaces (or None).
 
-    An empty or missing folder takes any scene (None). A folder whose ``scene.toml`` is
-    this scene's is overwritten (``"same scene"``). Anything else (another scene's
-    report, files of unknown origin) is refused with a ``ValueError`` unless ``force``
-    (then what it holds, followed by ``" (--force)"``). Entries whose names start with a
-    dot (locks, staging folders) do not count.
+    Called after :func:`_check`, so ``out`` is missing, empty or an earlier run's report
+    as hertzshock wrote it (or anything, with ``force``). A report of this scene is
+    overwritten (``"same scene"``); another scene's report is refused with a
+    ``ValueError`` unless ``force`` (then what it was, followed by ``" (--force)"``).
+    Files hertzshock did not write are not a report: :func:`compare._io.write_folder`
+    keeps them.
     """
+    from ._io import holdings
     from .scene import Scene, SceneError
 
-    if not out.is_dir() or not any(not p.name.startswith(".") for p in out.iterdir()):
+    held = holdings(out)
+    if "scene.toml" not in held.ours:
         return None
     written = out / "scene.toml"
-    other = "files that are not a scene report"
-    if written.is_file():
-        try:
-            before = Scene.from_toml(written.read_text(encoding="utf-8"), source=str(written))
-        except (OSError, SceneError):
-            before = None
-        if before is not None and before.to_toml() == scene.to_toml():
-            return "same scene"
-        if before is None:
-            other = f"a scene.toml that is not a valid scene ({written})"
-        elif before.name == scene.name:
-            other = f"the report of a different scene also named {scene.name!r}"
-        else:
-            other = f"the report of another scene ({before.name})"
+    try:
+        before = Scene.from_toml(written.read_text(encoding="utf-8"), source=str(written))
+    except (OSError, SceneError):
+        before = None
+    if before is not None and before.to_toml() == scene.to_toml():
+        return "same scene"
+    if before is None:
+        other = f"a scene.toml that is not a valid scene ({written})"
+    elif before.name == scene.name:
+        other = f"the report of a different scene also named {scene.name!r}"
+    else:
+        other = f"the report of another scene ({before.name})"
     if force:
         return f"{other} (--force)"
     raise ValueError(f"`--out` = {str(out)!r} holds {other}; allowed: an empty folder, the "
@@ -326,16 +338,14 @@ def _add_run(sub) -> None:
                     "scores and the shock times; write report.md, report.html, "
                     "scores.json, fields.nc, the figures and the resolved scene.toml "
                     "into --out.\n\nA non-empty --out is refused unless it holds the "
-                    "report of the same scene (then it is overwritten, and the summary "
-                    "says so) or --force is given.",
+                    "report of the same scene, as hertzshock wrote it (then it is "
+                    "overwritten, and the summary says so), or --force is given (files "
+                    "hertzshock did not write are then kept, never deleted).",
         epilog="Built-in scenes: hertzshock run --list.")
     s.add_argument("scene", nargs="?", help="a scene file (TOML) or a built-in scene name")
     s.add_argument("--list", action="store_true",
                    help="list the built-in scenes, one line each, and run nothing")
     _add_out(s)
-    s.add_argument("--force", action="store_true",
-                   help="write into a non-empty --out that holds something else (another "
-                        "scene's report, other files): its contents are replaced")
     s.add_argument("--dry-run", action="store_true",
                    help="print the plan and its cost estimate, run nothing")
     _add_json(s, "the summary (files written, shock times, seconds), or the plan or the "
@@ -377,6 +387,7 @@ def _run(args) -> int:
         return 0
     with _locked(args):
         pl = plan(scene)  # refused (budget, geometry) before the run starts
+        _check(out, "run")  # files of others in the way: refused before the run
         replaced = _same_scene(out, pl.scene, args.force)  # the resolved scene it writes
         from .run import execute
 
@@ -422,15 +433,19 @@ def _add_plot(sub) -> None:
     g.add_argument("--out", default=None,
                    help="write the redrawn files here (default: into FOLDER itself)")
     _add_json(g, "the list of files written")
+    _writer_options(g)
     g.set_defaults(func=_plot)
 
 
 def _plot(args) -> int:
     """``hertzshock plot DIR [--out DIR2]``: redraw a run's or a sweep's report."""
+    from ._io import lock_folder
     from .loading import redraw
 
     out = _out(args.out) if args.out is not None else None
-    paths = redraw(args.folder, out)
+    target = out if out is not None else Path(args.folder)
+    with lock_folder(target, wait=args.wait):  # one writer: never undoes another's output
+        paths = redraw(args.folder, out)
     _emit(args, [str(p) for p in paths],
           f"{args.folder}: redrew {len(paths)} files in {args.out or args.folder}")
     return 0
@@ -439,6 +454,7 @@ def _plot(args) -> int:
 def _reproduce(args) -> int:
     from .reproduce import reproduce
 
+    _check(_out(args.out), "reproduce", keep=("sweeps",))  # before the lock file is made
     with _locked(args):
         paths = reproduce(_out(args.out), quick=args.quick, progress=_progress(args),
                           workers=args.workers)
@@ -469,6 +485,7 @@ def _atlas(args) -> int:
     from .atlas import write_atlas
 
     with _locked(args):
+        _check(_out(args.out), "atlas")
         paths = write_atlas(_out(args.out), quick=args.quick, workers=args.workers,
                             continuum=args.continuum)
     _emit(args, [str(p) for p in paths], f"wrote {len(paths)} files to {args.out}")
@@ -500,6 +517,7 @@ def _add_studies(sub) -> None:
 def _study(args) -> int:
     out = _out(args.out)
     with _locked(args):
+        _check(out, args.command)  # refused before the study runs
         return _study_locked(args, out)
 
 
@@ -552,6 +570,11 @@ def _steps(text):
 def _writer_options(ap, budgets=False):
     ap.add_argument("--wait", action="store_true",
                     help="wait for another process writing the same --out (default: refuse)")
+    ap.add_argument("--force", action="store_true",
+                    help="write into an --out that holds another output or files hertzshock "
+                         "did not write: the output is replaced, those files are kept (moved "
+                         "into hertzshock-kept-<time>/ only where a new file takes their "
+                         "name), never deleted")
     if budgets:
         ap.add_argument("--max-memory", type=_size, default=None, metavar="SIZE",
                         help='memory budget, e.g. "8GiB" (default: [limits] or 4 GiB)')
@@ -597,6 +620,7 @@ def _sweep(args) -> int:
     replaced = (Path(args.out) / "sweep.json").is_file()  # summaries written before
     try:
         with _locked(args):
+            _check(_out(args.out), "sweep", keep=("records",))  # before any record
             result = run_sweep(sweep, _out(args.out), workers=args.workers,
                                scheduler=args.scheduler, retry_failed=args.retry_failed,
                                progress=_progress(args))
@@ -690,15 +714,19 @@ def _add_demo(sub) -> None:
                                    "d0 = 0, 0.001, 0.01 from the right-moving sech pulse "
                                    "(a = 0.01, b = 0.3, eps = 1); writes "
                                    "spacetime_p1.5.png and spacetime_p1.5.nc.")
-    _add_out(d)
+    _add_out(d, default="out/demo", help="output folder, created if missing (default: "
+                                          "out/demo)")
     _add_json(d, "the list of files written")
+    _writer_options(d)
     d.set_defaults(func=_demo)
 
 
 def _demo(args) -> int:
     from .demo import run as demo
 
-    paths = demo(_out(args.out))
+    with _locked(args):
+        _check(_out(args.out), "demo")
+        paths = demo(_out(args.out))
     _emit(args, [str(p) for p in paths], "\n".join(f"wrote {p}" for p in paths))
     return 0
 
@@ -775,6 +803,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         COMMAND.reset(token)
 
 
+@contextlib.contextmanager
+def _forcing(args):
+    """``--force`` for the writers of this command (:data:`compare._io.FORCE`)."""
+    from ._io import FORCE
+
+    token = FORCE.set(bool(getattr(args, "force", False)))
+    try:
+        yield
+    finally:
+        FORCE.reset(token)
+
+
 def _main(argv: list[str]) -> int:
     logging_state = None
     try:
@@ -783,7 +823,8 @@ def _main(argv: list[str]) -> int:
         if extra:  # said by the subcommand's parser: its name and its --help
             getattr(args, "parser_", ap).error(f"unrecognized arguments: {' '.join(extra)}")
         logging_state = _configure_logging(args.verbose, args.quiet)
-        return args.func(args)
+        with _forcing(args):
+            return args.func(args)
     except SystemExit as exc:  # argparse: 0 for --help / --version, 2 for bad arguments
         return int(exc.code or 0)
     except (ValueError, TypeError) as exc:

@@ -16,7 +16,7 @@ import numpy as np
 
 from lattice import simulate
 
-from ._io import atomic_path, versions
+from ._io import check_folder, versions, write_folder
 from .plan import plan
 
 P, A, B, EPS = 1.5, 0.01, 0.3, 1.0
@@ -39,8 +39,9 @@ def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
     import xarray as xr
     from tqdm.auto import tqdm
 
-    from .figures import save_png, spacetime_panels
+    from .figures import spacetime_panels
 
+    check_folder(out, "demo")  # refused before anything is run
     panels, datasets = [], {}
     for d0 in tqdm(PRECOMPRESSIONS, desc="demo runs"):
         pl = plan(_scene(d0, sites, t_end))
@@ -55,9 +56,7 @@ def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
         ds = result.to_xarray()
         ds.attrs["predicted_shock_time"] = np.nan if ts is None else ts
         datasets[f"d0={d0:g}"] = ds
-    out.mkdir(parents=True, exist_ok=True)
-    png, nc = out / "spacetime_p1.5.png", out / "spacetime_p1.5.nc"
-    save_png(spacetime_panels(panels), png, dpi=120)
+    fig = spacetime_panels(panels)
     merged = xr.concat(
         [ds.drop_attrs().expand_dims(delta0=[float(k[3:])]) for k, ds in datasets.items()],
         dim="delta0",
@@ -65,6 +64,7 @@ def run(out: Path, sites=500, t_end=300.0, record=1.0) -> list[Path]:
     merged.attrs = {"title": "hertzshock demo: p = 1.5 sech pulse",
                     "versions": json.dumps(versions()),
                     "runs": json.dumps({k: ds.attrs for k, ds in datasets.items()}, default=str)}
-    with atomic_path(nc) as tmp:
-        merged.to_netcdf(tmp)
-    return [png, nc]
+    return write_folder(out, {"spacetime_p1.5.png": lambda path: fig.savefig(path, dpi=120,
+                                                                            format="png"),
+                              "spacetime_p1.5.nc": lambda path: merged.to_netcdf(path)},
+                        kind="demo")

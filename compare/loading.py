@@ -46,6 +46,8 @@ def _load_scene(folder: Path):
     try:
         with xr.open_dataset(folder / "fields.nc", engine="scipy") as opened:
             ds = opened.load()
+    except FileNotFoundError:
+        raise  # swapped out while read: read again (_consistent)
     except (OSError, ValueError, TypeError) as exc:  # scipy: TypeError for a non-NetCDF file
         why = str(exc).splitlines()[0]
         raise LoadError(f"{folder / 'fields.nc'}: cannot be read as NetCDF ({why})") from None
@@ -68,19 +70,24 @@ def _load_scene(folder: Path):
     return SceneResult(scene=scene, plan=pl, **result_parts(ds))
 
 
-def _load_sweep(folder: Path):
+def _load_sweep(folder: Path, real: Path | None = None):
+    """A sweep folder read through ``folder`` (a snapshot of it, :func:`_consistent`);
+    ``real`` its path (default ``folder``)."""
     from .scene import SceneError
     from .sweeps import RecordStore, Sweep, SweepResult
 
+    real = folder if real is None else real
     try:
         manifest = json.loads((folder / "sweep.json").read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise
     except (OSError, json.JSONDecodeError) as exc:
-        raise LoadError(f"{folder / 'sweep.json'}: cannot be read ({exc})") from None
+        raise LoadError(f"{real / 'sweep.json'}: cannot be read ({exc})") from None
     text = (folder / "sweep.toml").read_text(encoding="utf-8")
     origin = Path(str(manifest.get("source", "")))
     try:  # a relative `base` file is found beside the sweep file that was run
-        sweep = Sweep.from_toml(text, source=str(manifest.get("source", folder)),
-                                folder=origin.parent if origin.parent.is_dir() else folder)
+        sweep = Sweep.from_toml(text, source=str(manifest.get("source", real)),
+                                folder=origin.parent if origin.parent.is_dir() else real)
     except SceneError:
         sweep = Sweep.load(str(manifest.get("source")))
     store = RecordStore(folder)
@@ -90,7 +97,7 @@ def _load_sweep(folder: Path):
         if rec is not None:
             records[point.key] = rec
     return SweepResult(
-        sweep=sweep, out=folder, records=records, computed=manifest.get("computed", 0),
+        sweep=sweep, out=real, records=records, computed=manifest.get("computed", 0),
         reused=manifest.get("reused", 0), failed=manifest.get("failed", 0),
         reruns=manifest.get("reruns", 0),
         corrupt=[(c["key"], c["why"]) for c in manifest.get("corrupt", [])],
@@ -117,13 +124,50 @@ def load(folder):
         Not such a folder, an unreadable file, or a folder whose recorded plan differs
         from the plan its scene gives with this version.
     """
-    path = _folder(folder)
-    if (path / "sweep.toml").is_file():
-        return _load_sweep(path)
-    if (path / "fields.nc").is_file():
-        return _load_scene(path)
+    return _consistent(_folder(folder), lambda view, real: _read(view, real, folder))
+
+
+def _read(view: Path, real: Path, folder):
+    if (view / "sweep.toml").is_file():
+        return _load_sweep(view, real)
+    if (view / "fields.nc").is_file():
+        return _load_scene(view)
     raise LoadError(f"`folder` = {str(folder)!r} holds neither fields.nc (a scene run) nor "
                     "sweep.toml (a sweep)")
+
+
+#: Reads of a folder that a writer swapped out meanwhile, before :func:`_consistent`
+#: gives up (each swap is one writer's whole output: many in a row means a loop).
+RETRIES = 5
+
+
+def _consistent(path: Path, read):
+    """``read(view, path)`` of the folder ``path`` as one consistent snapshot.
+
+    Writers swap a folder in whole (:func:`compare._io.write_folder`), so the folder is
+    read through an open descriptor of it (``/proc/self/fd``): every file comes from the
+    same folder even if a new one is swapped in meanwhile. If that happened (the name
+    points at another folder when the read ends, or the old one's files were deleted
+    under it), the read starts again on the new folder.
+    """
+    for _ in range(RETRIES):
+        fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY | getattr(os, "O_CLOEXEC", 0))
+        try:
+            view = Path(f"/proc/self/fd/{fd}")
+            try:
+                value = read(view if view.is_dir() else path, path)
+            except FileNotFoundError:
+                continue  # deleted under the read: the folder was swapped out
+            try:
+                same = os.stat(path).st_ino == os.fstat(fd).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                return value
+        finally:
+            os.close(fd)
+    raise LoadError(f"`folder` = {str(path)!r} was replaced {RETRIES} times while it was "
+                    "read; allowed: a folder no writer is replacing in a loop")
 
 
 def redraw(folder, out=None) -> list[Path]:
@@ -134,25 +178,31 @@ def redraw(folder, out=None) -> list[Path]:
     ``history`` and appends this command); a sweep folder its summaries, figures and
     report (``sweep.json`` gets a new ``written`` time).
     """
-    result = load(folder)
     target = Path(out) if out is not None else Path(folder)
-    if hasattr(result, "sweep"):
-        if target.resolve() != Path(folder).resolve():
-            _copy_records(Path(folder), target)
-        return result.write(target)
-    import xarray as xr
+    elsewhere = target.resolve() != Path(folder).resolve()
 
+    def read(view: Path, real: Path):
+        result = _read(view, real, folder)
+        if hasattr(result, "sweep"):  # the records go along, from the same snapshot
+            return result, _records(view) if elsewhere else {}
+        import xarray as xr
+
+        with xr.open_dataset(view / "fields.nc", engine="scipy") as ds:
+            return result, str(ds.attrs.get("history", ""))
+
+    result, extra = _consistent(_folder(folder), read)
+    if hasattr(result, "sweep"):
+        if extra:
+            from ._io import write_folder
+
+            write_folder(target, extra, kind="sweep")
+        return result.write(target)
     from .report import write_report
 
-    with xr.open_dataset(Path(folder) / "fields.nc", engine="scipy") as ds:
-        history = str(ds.attrs.get("history", ""))
-    return write_report(result, target, history=history)
+    return write_report(result, target, history=extra)
 
 
-def _copy_records(src: Path, dst: Path) -> None:
-    """The point records beside a redrawn sweep, so that the new folder loads too."""
-    from ._io import write_folder
-
-    files = {f"records/{p.name}": p.read_bytes() for p in sorted((src / "records").glob("*.json"))}
-    if files:
-        write_folder(dst, files)
+def _records(src: Path) -> dict:
+    """The point records of a sweep folder (relative path -> bytes), to go beside its
+    redrawn summaries, so that the new folder loads too."""
+    return {f"records/{p.name}": p.read_bytes() for p in sorted((src / "records").glob("*.json"))}

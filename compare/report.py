@@ -281,16 +281,17 @@ _png = figures.png_bytes
 # --- staging: all files complete before any is moved into place --------------------------
 
 def _write_all(out, blocks: list, images: dict, files: dict, title: str,
-               keep: Sequence[str] = ()) -> list[Path]:
+               keep: Sequence[str] = (), *, kind: str) -> list[Path]:
     """Write ``files`` (relative path -> str, bytes or a writer ``f(path)``), the figures
     and the two pages into ``out``, all or nothing, the pages last (:data:`LAST`), the
     entries ``keep`` of the previous folder carried over (see
-    :func:`compare._io.write_folder`). The pages end with the paper's reference."""
+    :func:`compare._io.write_folder`; ``kind``: the output's kind, for its rule of which
+    folders may be replaced). The pages end with the paper's reference."""
     blocks = [*blocks, Heading("Reference"), Text(FOOTER)]
     files = {**{f"figures/{name}": data for name, data in images.items()}, **files,
              "report.html": render_html(blocks, images, title),
              "report.md": render_markdown(blocks)}
-    return write_folder(out, files, last=LAST, keep=keep)
+    return write_folder(out, files, last=LAST, keep=keep, kind=kind)
 
 
 # --- the reports ------------------------------------------------------------------------
@@ -363,7 +364,8 @@ def write_report(result, out, *, history: str | None = None) -> list[Path]:
              "fields.nc": lambda path: fields_dataset(
                  result, **({"history": history} if history else {})).to_netcdf(
                  path, engine="scipy")}
-    return _write_all(out, blocks, images, files, f"hertzshock report: {result.scene.name}")
+    return _write_all(out, blocks, images, files, f"hertzshock report: {result.scene.name}",
+                      kind="run")
 
 
 def write_reproduce_report(sections: Sequence, table: Sequence[dict], out) -> list[Path]:
@@ -416,4 +418,5 @@ def write_reproduce_report(sections: Sequence, table: Sequence[dict], out) -> li
     files["shock_times.json"] = json.dumps(_plain({"table": list(table),
                                                    "versions": run_versions}),
                                            indent=2, allow_nan=False) + "\n"
-    return _write_all(out, blocks, images, files, "hertzshock reproduce", keep=("sweeps",))
+    return _write_all(out, blocks, images, files, "hertzshock reproduce", keep=("sweeps",),
+                      kind="reproduce")

@@ -70,8 +70,10 @@ def reproduce(out, quick: bool = False, progress: bool = False,
 
     The sweeps' point records stay in ``out/sweeps/<figure>`` (run again, only what is
     missing is computed); ``workers`` > 1 runs their points on a local process pool."""
+    from ._io import check_folder
     from .report import write_reproduce_report
 
+    check_folder(out, "reproduce", keep=("sweeps",))  # refused before anything is run
     start = _time.perf_counter()
     panels = PANELS
     if progress:

@@ -139,7 +139,7 @@ def write_convergence(result: StudyResult, out, meta: dict | None = None) -> lis
         "convergence.md": convergence_markdown(result) + "\n" + cost_markdown(rows),
         "convergence.csv": lambda path: records_csv(result, path),
         "convergence.png": lambda path: _save(fig, path),
-        "study.json": _meta(result, meta)})
+        "study.json": _meta(result, meta)}, kind="converge")
 
 
 def write_work_precision(result: StudyResult, out, shock=None,
@@ -164,4 +164,4 @@ def write_work_precision(result: StudyResult, out, shock=None,
         files["shock_time.csv"] = lambda path: shock_csv(shock, path)
     files["work_precision.md"] = text
     files["study.json"] = _meta(result, meta)
-    return write_folder(out, files)
+    return write_folder(out, files, kind="work-precision")

@@ -202,7 +202,7 @@ class SweepResult:
                                "are in summary.csv."))
         blocks += _dict_table("Versions", manifest["versions"], ("package", "version"))
         return _write_all(out, blocks, images, files, f"hertzshock sweep: {self.sweep.name}",
-                          keep=("records",))
+                          keep=("records",), kind="sweep")
 
 
 def _record(point, payload) -> dict:

@@ -22,9 +22,10 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-#: Files of one ``hertzshock run`` of the scenes below (no continuum: no scores figure).
+#: Files of one ``hertzshock run`` of the scenes below (no continuum: no scores figure),
+#: its manifest included (written last: a folder without it is incomplete).
 RUN_FILES = {"report.md", "report.html", "scores.json", "fields.nc", "scene.toml",
-             "figures/profiles.png"}
+             "figures/profiles.png", ".hertzshock.json"}
 
 
 def scene_text(name: str, sites: int, end: float) -> str:

@@ -185,17 +185,24 @@ def test_cli_run_writes_a_report_and_overwrites_only_the_same_scene(tmp_path, ca
 
 
 def test_cli_run_refuses_a_folder_of_other_files_unless_forced(tmp_path, capsys):
+    from compare._io import write_folder
+
     out = tmp_path / "out"
     out.mkdir()
-    (out / ".lock").write_text("")  # dot entries do not count
+    (out / ".out2.lock").write_text("")  # another writer's lock does not count
     assert cli._same_scene(out, Scene.load("fig1b"), force=False) is None
     (out / "notes.txt").write_text("mine")
     assert main(["run", "fig1b", "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert "holds files that are not a scene report" in err and len(err.splitlines()) == 1
-    assert cli._same_scene(out, Scene.load("fig1b"), force=True) == (
-        "files that are not a scene report (--force)")
-    (out / "scene.toml").write_text(Scene.load("fig1b").to_toml())
+    assert "1 entry hertzshock did not write ('notes.txt')" in err
+    assert len(err.splitlines()) == 1
+    # files of others are no report: --force keeps them (write_folder), replaces nothing
+    assert cli._same_scene(out, Scene.load("fig1b"), force=True) is None
+    (out / "scene.toml").write_text(Scene.load("fig1b").to_toml())  # by hand: not ours
+    assert cli._same_scene(out, Scene.load("fig1b"), force=False) is None
+    (out / "notes.txt").unlink()
+    (out / "scene.toml").unlink()
+    write_folder(out, {"scene.toml": Scene.load("fig1b").to_toml()}, kind="run")
     assert cli._same_scene(out, Scene.load("fig1b"), force=False) == "same scene"
     with pytest.raises(ValueError, match=r"another scene \(fig1b\).*--force"):
         cli._same_scene(out, Scene.load("fig1c"), force=False)
@@ -274,8 +281,11 @@ def test_cli_sweep_replaces_its_summaries_and_says_so(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["sweep", str(sweep), "--out", str(out), "--workers", "1"]) == 0
     assert "replaced" not in capsys.readouterr().out  # a new folder: nothing replaced
-    (out / "stale.txt").write_text("from an earlier run")
+    (out / "summary.csv").write_text("stale: not the one hertzshock wrote")
+    assert main(["sweep", str(sweep), "--out", str(out), "--workers", "1"]) == 2
+    assert "'summary.csv'" in capsys.readouterr().err  # an edited summary is the user's
+    (out / "summary.csv").unlink()
     assert main(["sweep", str(sweep), "--out", str(out), "--workers", "1"]) == 0
     line = capsys.readouterr().out.strip()
     assert "2 reused" in line and line.endswith("; replaced the previous summaries"), line
-    assert not (out / "stale.txt").exists() and (out / "sweep.json").is_file()
+    assert (out / "sweep.json").is_file() and (out / "summary.csv").is_file()

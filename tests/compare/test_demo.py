@@ -4,7 +4,7 @@ import json
 
 import xarray as xr
 
-from compare import demo
+from compare import _io, demo
 
 
 def test_demo_writes_figure_and_record(tmp_path):
@@ -15,4 +15,5 @@ def test_demo_writes_figure_and_record(tmp_path):
         assert ds.sizes["delta0"] == len(demo.PRECOMPRESSIONS)
         assert ds.sizes["t_record"] == 11  # 0, 2, ..., 20
         assert json.loads(ds.attrs["versions"])["numpy"]
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temp files left
+    left = [p for p in tmp_path.iterdir() if p.name.startswith(".") and p.name != _io.MANIFEST]
+    assert not left  # no temporary file left

@@ -43,16 +43,18 @@ scores = ["l1"]
 
 
 def snapshot(folder: Path) -> dict[str, bytes]:
-    """Every file under ``folder`` (relative path -> content); {} if it does not exist."""
+    """Every file under ``folder`` (relative path -> content), the manifest left out; {}
+    if it does not exist."""
     if not folder.exists():
         return {}
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file()}
+            if p.is_file() and p.name != _io.MANIFEST}
 
 
 def leftovers(folder: Path) -> list[str]:
-    """Hidden (temporary or staging) entries anywhere under ``folder``."""
-    return [str(p.relative_to(folder)) for p in folder.rglob(".*")]
+    """Hidden (temporary or staging) entries anywhere under ``folder``; the outputs'
+    manifests are not left over."""
+    return [str(p.relative_to(folder)) for p in folder.rglob(".*") if p.name != _io.MANIFEST]
 
 
 # -- atomic_path -------------------------------------------------------------------------
@@ -83,9 +85,8 @@ PREVIOUS = {"a.txt": b"old a", "figures/f.png": b"old png", "only_old.txt": b"ke
 
 
 def _previous(out: Path) -> dict[str, bytes]:
-    for rel, data in PREVIOUS.items():
-        (out / rel).parent.mkdir(parents=True, exist_ok=True)
-        (out / rel).write_bytes(data)
+    """An earlier output in ``out``, as write_folder wrote it (its manifest lists it)."""
+    _io.write_folder(out, PREVIOUS)
     return snapshot(out)
 
 
