@@ -38,8 +38,10 @@ browser:
 	  echo "installing chromium (tests open report.html headless)"; \
 	  apt-get update -qq && apt-get install -y -qq chromium; }
 
+# --force: a rerun replaces the demo's own files and keeps anything else in $(OUT)
+# (a `hertzshock run ... --out $(OUT)/mine` folder, notes): nothing of yours is deleted.
 demo: $(STAMP)
-	$(BIN)/hertzshock reproduce --quick --out $(OUT)
+	$(BIN)/hertzshock reproduce --quick --out $(OUT) --force
 
 test: $(STAMP) browser
 	$(BIN)/python -m pytest -n 2 -q

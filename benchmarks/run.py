@@ -487,6 +487,29 @@ def write_atomic(path: Path, text: str) -> None:
         tmp.write_text(text, encoding="utf-8")
 
 
+def _is_report(data: bytes) -> bool:
+    """Whether ``data`` is a report this tool wrote (``--out``)."""
+    report = json.loads(data)
+    return isinstance(report, dict) and {"rows", "summary", "machine"} <= set(report)
+
+
+def _is_records(data: bytes) -> bool:
+    """Whether ``data`` is a raw-records file this tool wrote (one JSON object a line)."""
+    lines = data.decode("utf-8").splitlines()
+    return all(isinstance(json.loads(line), dict) for line in lines[:1000])
+
+
+def check_outputs(out: Path, force: bool) -> None:
+    """Refuse, before anything runs, to replace files at ``--out`` (the report and the
+    ``bench-*.jsonl`` beside it) that this tool did not write; ``force`` moves them aside
+    (:func:`compare._io.check_file`)."""
+    from compare._io import check_file
+
+    check_file(out, _is_report, force)
+    for path in sorted(out.parent.glob("bench-*.jsonl")):
+        check_file(path, _is_records, force)
+
+
 def update_baseline(path: Path, mode: str, entry: dict) -> None:
     """Replace ``mode``'s entry in the baseline file, keeping the other mode's."""
     data = json.loads(path.read_text()) if path.exists() else {}
@@ -506,11 +529,19 @@ def main(argv: Sequence[str] | None = None) -> int:
                     help=f"write this run's ratios as the baseline of its mode ({BASELINE})")
     ap.add_argument("--out", type=Path, default=Path("out/bench.json"),
                     help="JSON output (default out/bench.json); raw records go beside it")
+    ap.add_argument("--force", action="store_true",
+                    help="--out (or a bench-*.jsonl beside it) exists and is not this tool's "
+                         "output: move it aside instead of refusing")
     ap.add_argument("--note", default="",
                     help="stored with the run, e.g. what else loaded the machine")
     ap.add_argument("--baseline", type=Path, default=BASELINE, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     mode = "quick" if args.quick else "full"
+    try:
+        check_outputs(args.out, args.force)
+    except ValueError as exc:
+        print(f"hertzshock bench all: error: {exc}", file=sys.stderr)
+        return 2
 
     started, load_before = _dt.datetime.now(_dt.UTC), _load()
     records, seconds = run_modules(args.quick)

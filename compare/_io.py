@@ -35,7 +35,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = ["COMMAND", "FORCE", "MANIFEST", "FolderLocked", "FolderNotOurs", "Holdings",
-           "atomic_path", "check_folder", "clean_staging", "holdings", "lock_folder",
+           "atomic_path", "check_file", "check_folder", "clean_staging", "holdings", "lock_folder",
            "lock_path", "pid_alive", "plain", "versions", "write_folder"]
 
 log = logging.getLogger(__name__)
@@ -412,6 +412,38 @@ def _kept_folder(root: Path) -> Path:
         name = time.strftime("hertzshock-kept-%Y%m%d-%H%M%S", time.gmtime())
         _KEPT.set(name)
     return root / name
+
+
+def check_file(path: str | os.PathLike, ours: Callable[[bytes], bool],
+               force: bool | None = None) -> None:
+    """The rule of :func:`check_folder` for a writer of single files: an existing
+    ``path`` that ``ours(content)`` does not recognise as this program's is refused
+    (:class:`FolderNotOurs`) unless ``force`` (default :data:`FORCE`); then it is renamed
+    aside, ``<name>.hertzshock-kept-<UTC time>`` beside it (a warning says so), never
+    overwritten. Files over 64 MiB and anything but a regular file are never ours."""
+    import time
+
+    path = Path(path)
+    try:
+        st = path.lstat()
+    except FileNotFoundError:
+        return
+    mine = False
+    if stat.S_ISREG(st.st_mode) and st.st_size <= 64 << 20:
+        try:
+            mine = bool(ours(path.read_bytes()))
+        except (OSError, ValueError):
+            mine = False
+    if mine:
+        return
+    if not (FORCE.get() if force is None else force):
+        raise FolderNotOurs(f"`--out` = {str(path)!r} exists and was not written by "
+                            "hertzshock; allowed: a new file name, or --force (moves it "
+                            "aside, never overwrites it)")
+    aside = path.with_name(path.name + time.strftime(".hertzshock-kept-%Y%m%d-%H%M%S",
+                                                     time.gmtime()))
+    os.rename(path, aside)
+    log.warning("moved %s, which hertzshock did not write, aside to %s", path, aside)
 
 
 def write_folder(out: str | os.PathLike,

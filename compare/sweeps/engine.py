@@ -267,6 +267,9 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
         sweep = Sweep.load(sweep)
     start = time.perf_counter()
     out = Path(out)
+    from .._io import check_folder
+
+    check_folder(out, "sweep", keep=("records",))  # before any record is written
     store = RecordStore(out)
     if executor is None:
         executor = make_executor(workers, scheduler)

@@ -349,3 +349,56 @@ def test_run_force_then_plot_race_never_undoes_the_run(tmp_path, scene):
     assert writer.returncode == 0, err
     assert set(codes) <= {0, 2}
     assert 'name = "other"' in (out / "scene.toml").read_text()
+
+
+def test_sweep_then_plot_race_loses_no_record(tmp_path):
+    """`plot DIR` in a loop while a sweep writes DIR: every record stays (plot is refused
+    while the sweep holds the lock, or redraws a finished folder)."""
+    (tmp_path / "base.toml").write_text('[outputs]\nshock_time = "predicted"\n')
+    sweep = tmp_path / "sw.toml"
+    sweep.write_text('name = "sw"\nbase = "base.toml"\n[axes]\n'
+                     '"material.p" = [1.5, 1.6, 1.7, 1.8, 1.9, 2.0, 2.1, 2.2]\n')
+    out = tmp_path / "out"
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    cli = [sys.executable, "-m", "compare.cli"]
+    assert main(["sweep", str(sweep), "--out", str(out), "--workers", "1", "-q"]) == 0
+    for record in (out / "records").glob("*.json"):
+        record.unlink()  # the sweep computes them all again while plot loops
+    writer = subprocess.Popen([*cli, "sweep", str(sweep), "--out", str(out), "--workers", "1",
+                               "--wait", "-q"], env=env, stderr=subprocess.PIPE, text=True)
+    codes = []
+    while writer.poll() is None:
+        codes.append(subprocess.run([*cli, "plot", str(out), "-q"], env=env,
+                                    capture_output=True).returncode)
+    _, err = writer.communicate()
+    assert writer.returncode == 0, err
+    assert set(codes) <= {0, 2}
+    assert len(list((out / "records").glob("*.json"))) == 8
+
+
+# -- single files: the benchmarks' report -------------------------------------------------
+def test_check_file_refuses_a_file_it_did_not_write_and_force_moves_it_aside(tmp_path):
+    path = tmp_path / "bench.json"
+    path.write_text("my own results")
+    with pytest.raises(_io.FolderNotOurs, match="not written by hertzshock"):
+        _io.check_file(path, lambda data: False)
+    assert path.read_text() == "my own results"
+    _io.check_file(path, lambda data: True)  # ours: nothing to do
+    assert path.read_text() == "my own results"
+    _io.check_file(path, lambda data: False, force=True)
+    (aside,) = [p for p in tmp_path.iterdir() if p.name.startswith("bench.json.hertzshock-kept")]
+    assert aside.read_text() == "my own results" and not path.exists()
+
+
+def test_bench_refuses_to_overwrite_a_users_file_before_running(tmp_path, capsys):
+    from benchmarks import run as bench
+
+    out = tmp_path / "bench.json"
+    out.write_text("thesis data")
+    assert bench.main(["--out", str(out)]) == 2  # refused before any benchmark runs
+    assert "not written by hertzshock" in capsys.readouterr().err
+    assert out.read_text() == "thesis data"
+    (tmp_path / "bench-lattice.jsonl").write_text("not json lines")
+    out.write_text('{"rows": [], "summary": "", "machine": {}}')
+    with pytest.raises(_io.FolderNotOurs, match="bench-lattice.jsonl"):
+        bench.check_outputs(out, force=False)
