@@ -329,18 +329,12 @@ def test_plot_waits_for_the_writer_with_wait(tmp_path, scene):
     thread.join()
 
 
-def test_run_force_then_plot_race_never_undoes_the_run(tmp_path, scene):
-    """`run --force` of another scene into X while `plot X` loops: X ends with the run's
-    scene, never the redrawn old one (plot holds the lock, or is refused)."""
-    other = tmp_path / "other.toml"
-    other.write_text(SCENE.replace('name = "rule"', 'name = "other"'))
-    out = tmp_path / "x"
-    assert main(["run", str(scene), "--out", str(out)]) == 0
+def plot_while(writer_args: list[str], out: Path) -> None:
+    """Run the writer in a child and `plot out` in a loop until it ends: the writer
+    succeeds and every plot either redraws (exit 0) or is refused by the lock (2)."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     cli = [sys.executable, "-m", "compare.cli"]
-    writer = subprocess.Popen([*cli, "run", str(other), "--out", str(out), "--force", "--wait",
-                               "-q"],
-                              env=env, stderr=subprocess.PIPE, text=True)
+    writer = subprocess.Popen([*cli, *writer_args], env=env, stderr=subprocess.PIPE, text=True)
     codes = []
     while writer.poll() is None:
         codes.append(subprocess.run([*cli, "plot", str(out), "-q"], env=env,
@@ -348,6 +342,16 @@ def test_run_force_then_plot_race_never_undoes_the_run(tmp_path, scene):
     _, err = writer.communicate()
     assert writer.returncode == 0, err
     assert set(codes) <= {0, 2}
+
+
+def test_run_force_then_plot_race_never_undoes_the_run(tmp_path, scene):
+    """`run --force` of another scene into X while `plot X` loops: X ends with the run's
+    scene, never the redrawn old one (plot holds the lock, or is refused)."""
+    other = tmp_path / "other.toml"
+    other.write_text(SCENE.replace('name = "rule"', 'name = "other"'))
+    out = tmp_path / "x"
+    assert main(["run", str(scene), "--out", str(out)]) == 0
+    plot_while(["run", str(other), "--out", str(out), "--force", "--wait", "-q"], out)
     assert 'name = "other"' in (out / "scene.toml").read_text()
 
 
@@ -359,20 +363,10 @@ def test_sweep_then_plot_race_loses_no_record(tmp_path):
     sweep.write_text('name = "sw"\nbase = "base.toml"\n[axes]\n'
                      '"material.p" = [1.5, 1.6, 1.7, 1.8, 1.9, 2.0, 2.1, 2.2]\n')
     out = tmp_path / "out"
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    cli = [sys.executable, "-m", "compare.cli"]
     assert main(["sweep", str(sweep), "--out", str(out), "--workers", "1", "-q"]) == 0
     for record in (out / "records").glob("*.json"):
         record.unlink()  # the sweep computes them all again while plot loops
-    writer = subprocess.Popen([*cli, "sweep", str(sweep), "--out", str(out), "--workers", "1",
-                               "--wait", "-q"], env=env, stderr=subprocess.PIPE, text=True)
-    codes = []
-    while writer.poll() is None:
-        codes.append(subprocess.run([*cli, "plot", str(out), "-q"], env=env,
-                                    capture_output=True).returncode)
-    _, err = writer.communicate()
-    assert writer.returncode == 0, err
-    assert set(codes) <= {0, 2}
+    plot_while(["sweep", str(sweep), "--out", str(out), "--workers", "1", "--wait", "-q"], out)
     assert len(list((out / "records").glob("*.json"))) == 8
 
 
