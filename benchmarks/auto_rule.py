@@ -22,6 +22,20 @@ most 1.5 on every case.
 Run from the repository root (prints a markdown table and the summary)::
 
     hertzshock bench auto-rule [--quick] [--json FILE]
+
+``--smoothness`` measures the other half of the rule, where contacts open all along
+the run (the sonic vacuum ``d0 = 0``, or a small ``d0`` under a larger pulse): on the
+hard matrix's chain (100 fixed beads, sech pulse ``a = 0.01``, ``b = 0.3``) each of
+Verlet, Yoshida 4 and Blanes-Moan 4 runs for ``--steps`` Verlet steps of
+``h omega_max = 0.1`` (Verlet's default) at *equal cost*: every method takes the
+same force evaluations, a step of ``stages x h``.  Over the run (2001 samples) it
+reports the relative energy error's maximum, its least-squares drift per unit time
+times the run's length, and its maxima over the first and second halves; and the
+observed order of the strain at ``t = 5000 h`` (after the pulse has met the walls),
+``log2(e(H/2) / e(H/4))`` with ``e`` the largest strain difference from the same
+method at ``H/32`` and ``H`` the method's equal-cost step::
+
+    hertzshock bench auto-rule --smoothness [--steps 100000] [--json FILE]
 """
 
 from __future__ import annotations
@@ -35,7 +49,7 @@ import numpy as np
 
 from benchmarks import hard_lattice_matrix as H
 from benchmarks import parser
-from lattice import INTEGRATORS, simulate
+from lattice import INTEGRATORS, Chain, Hertz, State, simulate
 from lattice.integrators import Auto, Composition, stays_smooth
 from lattice.stability import omega_max
 
@@ -90,6 +104,83 @@ def measure(p: float, d0: float, a: float) -> dict:
     return row
 
 
+#: --smoothness: the methods compared at equal cost, the grid and the sampling.
+SMOOTH_METHODS = ("verlet", "yoshida4", "blanes_moan4")
+SMOOTH_P = (1.2, 1.5, 2.0, 2.5, 3.0, 5.0)
+SMOOTH_D0_OVER_A = (0.0, 0.1, 0.3, 1.0)
+SMOOTH_A = 0.01
+SMOOTH_SAMPLES = 2001
+#: Verlet's default step, h omega_max; the others take stages x h (equal evaluations).
+SMOOTH_H_OMEGA = 0.1
+#: The observed order is measured at this many Verlet steps h.
+ORDER_STEPS = 5000
+
+
+def _smooth_case(p: float, d0: float):
+    """The hard matrix's chain and sech pulse at ``a = SMOOTH_A``."""
+    chain = Chain(law=Hertz(p=p, delta0=d0), sites=H.SITES)
+    n = chain.contacts.astype(float)
+    z = H.B * (n - H.CENTER)
+    y0 = SMOOTH_A / np.cosh(z)
+    return chain, State.simple_wave(chain, y0, -H.B * np.tanh(z) * y0, eps=1.0)
+
+
+def energy_record(chain, state, name: str, dt: float, t_end: float,
+                  samples: int = SMOOTH_SAMPLES) -> dict:
+    """One run's relative energy error: its maximum, drift over the run (the run's
+    own ``stats.energy_drift`` times ``t_end``) and the maxima over both halves."""
+    cls = INTEGRATORS[name]
+    times = np.linspace(0.0, t_end, samples)
+    run = simulate(chain, state, times, integrator=cls(dt=dt), max_steps=2**40)
+    e = np.abs(run.energy - run.energy[0]) / abs(run.energy[0])
+    half = samples // 2
+    return {"max": run.stats.energy_error, "drift_over_run": run.stats.energy_drift * t_end,
+            "drift_stderr_over_run": run.stats.energy_drift_stderr * t_end,
+            "first_half": float(np.max(e[:half])), "second_half": float(np.max(e[half:])),
+            "force_evaluations": run.stats.force_evaluations}
+
+
+def observed_order(chain, state, name: str, dt: float, t: float) -> float:
+    """``log2(e(dt/2) / e(dt/4))``, ``e`` the largest strain difference at ``t`` from
+    the same method at ``dt/32``."""
+    cls = INTEGRATORS[name]
+    ref = simulate(chain, state, [t], integrator=cls(dt=dt / 32)).strain[-1]
+    e = [float(np.max(np.abs(simulate(chain, state, [t], integrator=cls(dt=dt / k)
+                                      ).strain[-1] - ref))) for k in (2, 4)]
+    return math.log2(e[0] / e[1]) if e[1] > 0 else math.nan
+
+
+def smoothness(p: float, d0: float, steps: int) -> dict:
+    """One case of ``--smoothness``: per method its energy record and observed order
+    at equal cost, and auto's pick."""
+    chain, state = _smooth_case(p, d0)
+    h = SMOOTH_H_OMEGA / omega_max(chain, state)
+    row = {"p": p, "d0": d0, "a": SMOOTH_A, "steps": steps, "t_end": steps * h,
+           "auto": Auto().choose(chain, state).name, "methods": {}}
+    for name in SMOOTH_METHODS:
+        dt = h * len(INTEGRATORS[name].a)
+        row["methods"][name] = energy_record(chain, state, name, dt, steps * h) | {
+            "order": observed_order(chain, state, name, dt, ORDER_STEPS * h),
+            "declared_order": INTEGRATORS[name].order}
+    return row
+
+
+def smoothness_table(rows: list[dict]) -> str:
+    short = {"verlet": "V", "yoshida4": "Y4", "blanes_moan4": "BM4"}
+    head = ["p", "d0 / a", "auto"]
+    for key in ("energy max", "drift over run", "order"):
+        head += [f"{key} {short[m]}" for m in SMOOTH_METHODS]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for r in rows:
+        ms = r["methods"]
+        cells = [f"{r['p']:g}", f"{r['d0'] / r['a']:g}", r["auto"]]
+        cells += [f"{ms[m]['max']:.1e}" for m in SMOOTH_METHODS]
+        cells += [f"{ms[m]['drift_over_run']:+.1e}" for m in SMOOTH_METHODS]
+        cells += [f"{ms[m]['order']:.2f}" for m in SMOOTH_METHODS]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def table(rows: list[dict]) -> str:
     lines = ["| p | d0 | a | smooth run | rule | auto | error | fastest at that error | "
              "auto / fastest |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -111,7 +202,14 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path, help="write the rows as JSON lines")
     ap.add_argument("--d0", type=float, nargs="+", help="only these precompressions")
     ap.add_argument("--p", type=float, nargs="+", help="only these exponents")
+    ap.add_argument("--smoothness", action="store_true",
+                    help="energy error and observed order where contacts open all along "
+                         "the run, at equal cost (see above)")
+    ap.add_argument("--steps", type=int, default=100_000,
+                    help="--smoothness: run length in Verlet steps (default 1e5)")
     args = ap.parse_args(argv)
+    if args.smoothness:
+        return _main_smoothness(args)
     ps = (0.5, 1.5, 3.0) if args.quick else H.P_VALUES
     d0s = (1e-3, 1e-2, 1.0) if args.quick else H.D0_VALUES
     d0s = tuple(args.d0) if args.d0 else d0s
@@ -138,3 +236,20 @@ def main(argv=None) -> int:
         tmp.replace(args.json)
     return 0
 
+
+def _main_smoothness(args) -> int:
+    ps = tuple(args.p) if args.p else ((1.5, 3.0) if args.quick else SMOOTH_P)
+    d0s = (tuple(args.d0) if args.d0 else
+           tuple(f * SMOOTH_A for f in ((0.0, 1.0) if args.quick else SMOOTH_D0_OVER_A)))
+    steps = 10_000 if args.quick else args.steps
+    rows = []
+    for p in ps:
+        for d0 in d0s:
+            rows.append(smoothness(p, d0, steps))
+            print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
+    print(smoothness_table(rows))
+    if args.json:
+        tmp = args.json.with_name(args.json.name + ".tmp")
+        tmp.write_text("".join(json.dumps(r) + "\n" for r in rows))
+        tmp.replace(args.json)
+    return 0

@@ -44,6 +44,7 @@ __all__ = [
     "Yoshida4",
     "Yoshida6",
     "get_integrator",
+    "starts_at_kink",
     "stays_smooth",
 ]
 
@@ -272,6 +273,19 @@ OPEN_MARGIN = 1.0
 #: open for p = 0.2 and 0.5, Blanes-Moan 4 for p = 0.9 and above (the threshold lies in
 #: between; 0.75 is its midpoint).
 SINGULAR_P = 0.75
+#: A contact *starts at the kink* of ``[d0 + y]_+^p`` when ``d0 = 0`` (the sonic
+#: vacuum: every contact at rest sits at zero compression) or when the state's smallest
+#: compression is within ``KINK_MARGIN`` of its wave size ``Delta``: the pulse then
+#: opens and closes contacts all along its way.  Measured by ``hertzshock bench
+#: auto-rule --smoothness`` (a = 0.01, p = 1.5): Blanes-Moan 4's observed order falls to
+#: 3.1 and its energy error walks to 5e-4 (Verlet's stays at 1.7e-4) at d0 = 0.1 a, while
+#: at d0 = 0.3 a it keeps order 4 and an energy error of 2e-6; 0.2 lies in between.
+KINK_MARGIN = 0.2
+#: Continuous derivatives of the force across an opening a 4th-order splitting needs to
+#: keep its order: measured (same bench) it holds for p = 2.5, 3, 5 (the force C^2 across
+#: the kink) and is lost for p = 1.2, 1.5, 2 (C^1: observed orders 1.5 ... 2.8, the energy
+#: error a random walk over a 1e5-step run).
+ORDER_REGULARITY = 2
 
 
 def _extension_reach(law, energy: float, limit: float) -> float:
@@ -286,6 +300,24 @@ def _extension_reach(law, energy: float, limit: float) -> float:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if float(law.potential(np.array([-mid]))[0]) < energy else (lo, mid)
     return hi
+
+
+def starts_at_kink(chain, state) -> bool:
+    """Whether contacts of the run open and close all along it, so that the force's
+    kink at zero compression is met at every step: a law with contact loss and
+    ``d0 = 0``, or the state's smallest compression within :data:`KINK_MARGIN` of its
+    wave size (the same ``Delta`` as :func:`stays_smooth`)."""
+    law = chain.law
+    if not law.contact_loss:
+        return False
+    d0 = float(getattr(law, "delta0", 0.0))
+    if d0 <= 0.0:
+        return True
+    y = state.strain(chain)
+    gap = d0 + float(np.min(y))
+    kinetic = 0.5 * float(np.max(chain.mass * state.v**2, initial=0.0))
+    wave = max(float(np.ptp(y)), _extension_reach(law, kinetic, d0))
+    return gap <= KINK_MARGIN * wave
 
 
 def stays_smooth(chain, state) -> bool:
@@ -319,11 +351,15 @@ class Auto(Integrator):
         """The method a run needs (the rule measured in docs/lattice.md).
 
         With ``state``: Blanes-Moan 4 where no contact can open along the run
-        (:func:`stays_smooth`), and also where one can but the exponent is
-        ``p >= SINGULAR_P`` (its default step is both cheaper per unit time and more
-        accurate than Verlet's); Verlet where a contact can open at ``p < SINGULAR_P``
-        and with damping (the dashpot sub-flow is second order).  Without ``state``,
-        from the law alone: Blanes-Moan 4 where ``law.smooth``, else Verlet.
+        (:func:`stays_smooth`); where one can, Verlet if the exponent is
+        ``p < SINGULAR_P`` (unbounded stiffness at an opening), or if contacts open all
+        along the run (:func:`starts_at_kink`: ``d0 = 0``, or the smallest compression
+        near zero) and the force is less than :data:`ORDER_REGULARITY` times
+        continuously differentiable there (``law.opening_regularity``: a 4th-order
+        splitting loses its order and its energy error walks), else Blanes-Moan 4 (its
+        default step is cheaper per unit time and more accurate than Verlet's); Verlet
+        with damping (the dashpot sub-flow is second order).  Without ``state``, from
+        the law alone: Blanes-Moan 4 where ``law.smooth``, else Verlet.
         """
         if chain.damping != 0.0:
             cls = Verlet
@@ -336,7 +372,9 @@ class Auto(Integrator):
 
             law = chain.law
             singular = isinstance(law, Hertz) and law.contact_loss and law.p < SINGULAR_P
-            cls = Verlet if singular else BlanesMoan4
+            kinked = (law.opening_regularity < ORDER_REGULARITY
+                      and starts_at_kink(chain, state))
+            cls = Verlet if singular or kinked else BlanesMoan4
         return cls(dt=self.dt)
 
 

@@ -18,6 +18,7 @@ precompressed equilibrium.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,6 +48,16 @@ class ForceLaw:
     """
 
     name = "law"
+    #: Capability: whether a contact of this law can open (no force in tension, a kink
+    #: of the force at zero compression).  Read by ``auto``: a splitting method keeps
+    #: its order only where the force is smooth enough across an opening.
+    contact_loss = False
+
+    @property
+    def opening_regularity(self) -> float:
+        """Continuous derivatives of the force across an opening contact (``inf`` for a
+        law whose contacts never open): ``auto``'s smoothness capability."""
+        return math.inf
 
     @property
     def static_force(self) -> float:
@@ -135,6 +146,13 @@ class Hertz(ForceLaw):
         if self.contact_loss:
             k = np.where(x > 0, k, 0.0)
         return k
+
+    @property
+    def opening_regularity(self) -> float:
+        """``[x]_+^p`` is ``ceil(p) - 1`` times continuously differentiable at ``x = 0``
+        (``p = 1.5``: the force and its slope, the curvature unbounded; ``p = 2``: a jump
+        of the curvature); ``inf`` for the bonded law."""
+        return float(math.ceil(self.p) - 1) if self.contact_loss else math.inf
 
     @property
     def smooth(self) -> bool:

@@ -23,7 +23,7 @@ from .laws import Hertz
 from .stability import resolve_step
 from .state import State
 
-__all__ = ["MAX_STEPS", "LatticeRun", "RunStats", "simulate"]
+__all__ = ["ENERGY_SAMPLES", "MAX_STEPS", "LatticeRun", "RunStats", "simulate"]
 
 #: Steps between two finiteness checks of a fixed-step run.
 CHECK_EVERY = 4096
@@ -34,11 +34,44 @@ CHECK_EVERY = 4096
 MAX_STEPS = 100_000_000
 #: Force evaluations of one DOP853 step (its budget is counted in evaluations).
 DOP853_STAGES = 12
+#: The energy error of a run is sampled at every snapshot and at about this many of
+#: its other landing times (record and stop-check times, evenly strided): one sample
+#: costs a potential evaluation over the chain, about 0.3 ms at 2000 contacts.
+ENERGY_SAMPLES = 512
+#: The drift's standard error is that of the slope fitted to this many block means of
+#: the samples (consecutive samples of an energy error are correlated: the slope's
+#: naive standard error was 3-10x too small on the runs of docs/lattice.md).
+DRIFT_BLOCKS = 20
 
 
 @dataclass(frozen=True)
 class RunStats:
-    """What a run cost: steps, force evaluations, wall seconds (compile time excluded)."""
+    r"""What a run cost (steps, force evaluations, wall seconds, compile time excluded)
+    and how well it kept its energy.
+
+    The energy error is relative, :math:`e(t) = (H(t) - H(0)) / H_0` with
+    :math:`H_0 = K(0) + \sum_n |W(y_n(0))|` (the initial kinetic energy plus the
+    magnitudes of the contact potentials: :math:`H(0)` itself for every law whose
+    potential is non-negative, and never a near-zero difference), sampled at the
+    snapshots and at up to :data:`ENERGY_SAMPLES` other landing times.
+
+    Attributes
+    ----------
+    energy_error : float or None
+        :math:`\max_t |e(t)|` over the samples; ``None`` where the check does not apply.
+    energy_drift : float or None
+        Least-squares slope of :math:`e(t)` against ``t`` over the samples (per unit
+        lattice time); ``energy_drift_stderr`` its standard error, that of the slope
+        fitted to :data:`DRIFT_BLOCKS` block means of the samples (which are correlated
+        in time); a drift within a few standard errors of zero is within the error's
+        own fluctuation.
+    energy_samples : int
+        Number of samples behind both.
+    energy_check : str
+        ``"conservative"`` (the chain's energy is a constant of the motion) or why the
+        check does not apply: a dashpot (``damping > 0``) dissipates energy and a
+        piston works on the chain, and neither work is tracked.
+    """
 
     steps: int
     force_evaluations: int
@@ -47,6 +80,11 @@ class RunStats:
     dt: float | None
     stopped_early: bool = False
     stop_time: float | None = None
+    energy_error: float | None = None
+    energy_drift: float | None = None
+    energy_drift_stderr: float | None = None
+    energy_samples: int = 0
+    energy_check: str = "not recorded"
 
 
 @dataclass(frozen=True, eq=False)
@@ -246,13 +284,28 @@ class _System:
     def strain(self, t):
         return self.chain.strain(self.u, (self.wall(t), self.wr), self.winding)
 
-    def energy(self, t):
+    def energy(self, t, scale=False):
+        """The total energy at ``t``; with ``scale``, also its magnitude ``H_0`` (the
+        kinetic energy plus the magnitudes of the potential terms, see RunStats)."""
         y = self.strain(t)
         kinetic = 0.5 * float(np.sum(self.chain.mass * self.v**2))
-        potential = float(np.sum(self.law.potential(y)))
+        w = self.law.potential(y)
+        potential = float(np.sum(w))
+        size = kinetic + float(np.sum(np.abs(w)))
         if self.chain.boundary == "free":  # no walls carry F(0): unshifted potential
-            potential += self.law.static_force * float(np.sum(y))
-        return kinetic + potential
+            shift = self.law.static_force * float(np.sum(y))
+            potential, size = potential + shift, size + abs(shift)
+        return (kinetic + potential, size) if scale else kinetic + potential
+
+    def energy_check(self) -> str:
+        """``"conservative"``, or why the chain's energy is not a constant of its motion."""
+        if self.gamma != 0.0:
+            return ("not applicable: the dashpot (damping > 0) dissipates energy and its "
+                    "work is not tracked")
+        if self.vp != 0.0:
+            return ("not applicable: the piston works on the chain and its work is not "
+                    "tracked")
+        return "conservative"
 
     def check_finite(self, t):
         bad = K.first_nonfinite(self.u, self.v)
@@ -372,6 +425,10 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
         integ.steps(sys, 0.0, 0.0, 0)
     snap_set = set(times.tolist())
     rec_set = set(rec_times.tolist())
+    stride = max(1, math.ceil(landings.size / ENERGY_SAMPLES))
+    energy_set = snap_set | set(landings[::stride].tolist())
+    e0, e_scale = sys.energy(0.0, scale=True)
+    energy_t, energy_v = [0.0], [e0]
     snaps_t, snaps_y, snaps_v, snaps_e = [], [], [], []
     rec_t, rec_y = [], []
     steps = fevals = 0
@@ -392,12 +449,15 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
             bar.update(float(t_next) - t_now)
         t_now = float(t_next)
         strain = None
+        if t_now in energy_set and t_now > 0.0:
+            energy_t.append(t_now)
+            energy_v.append(sys.energy(t_now))
         if t_now in snap_set:
             strain = sys.strain(t_now)
             snaps_t.append(t_now)
             snaps_y.append(strain)
             snaps_v.append(sys.v.copy())
-            snaps_e.append(sys.energy(t_now))
+            snaps_e.append(energy_v[-1] if t_now > 0.0 else e0)
         if t_now in rec_set:
             strain = sys.strain(t_now) if strain is None else strain
             rec_t.append(t_now)
@@ -412,7 +472,9 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
 
     stats = RunStats(steps=steps, force_evaluations=fevals, wall_seconds=clock,
                      integrator=integ.name, dt=step, stopped_early=stopped,
-                     stop_time=stop_time)
+                     stop_time=stop_time,
+                     **_energy_stats(np.array(energy_t), np.array(energy_v), e_scale,
+                                     sys.energy_check()))
     meta = {
         "chain": chain.describe(),
         "state": state.kind,
@@ -430,6 +492,33 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
         record_t=np.array(rec_t) if record is not None else None,
         record_strain=np.array(rec_y).reshape(n_rec, chain.n_contacts) if record else None,
     )
+
+
+def _energy_stats(t: np.ndarray, energy: np.ndarray, scale: float, check: str) -> dict:
+    """The ``energy_*`` fields of :class:`RunStats` from the sampled energies ``energy``
+    at times ``t`` (``t[0] = 0``), relative to ``scale``."""
+    out = {"energy_samples": int(t.size), "energy_check": check}
+    if check != "conservative":
+        return out
+    if scale == 0.0:  # a chain at rest: exactly conserved, or any change is infinite
+        e = np.where(energy == energy[0], 0.0, math.inf)
+    else:
+        e = (energy - energy[0]) / scale
+    out["energy_error"] = float(np.max(np.abs(e)))
+    if t.size < 3 or not np.all(np.isfinite(e)):
+        return out | {"energy_drift": math.nan if t.size < 2 else
+                      float((e[-1] - e[0]) / (t[-1] - t[0])),
+                      "energy_drift_stderr": math.nan}
+    tc = t - t.mean()
+    slope = float(np.dot(tc, e) / np.dot(tc, tc))
+    if t.size >= 2 * DRIFT_BLOCKS:  # block means: nearly independent, unlike the samples
+        k = t.size // DRIFT_BLOCKS
+        t, e = (x[:k * DRIFT_BLOCKS].reshape(DRIFT_BLOCKS, k).mean(axis=1) for x in (t, e))
+        tc = t - t.mean()
+    b = float(np.dot(tc, e) / np.dot(tc, tc))
+    resid = e - e.mean() - b * tc
+    stderr = math.sqrt(float(np.dot(resid, resid)) / (t.size - 2) / float(np.dot(tc, tc)))
+    return out | {"energy_drift": slope, "energy_drift_stderr": stderr}
 
 
 def _planned_steps(landings: np.ndarray, dt: float) -> int:
