@@ -273,8 +273,10 @@ def _lattice_vars(run, eps: float, data: dict, coords: dict) -> None:
     data["lattice_strain"] = (("t", "n"), np.asarray(run.strain), attrs)
     data["lattice_velocity"] = (("t", "bead"), np.asarray(run.velocity),
                                 _nd("bead velocity du_n/dt"))
+    check = {k: v for k, v in _plain_json(run.stats).items()
+             if k.startswith("energy_") and v is not None}
     data["lattice_energy"] = (("t",), np.asarray(run.energy),
-                              _nd("total energy H = sum v^2/2 + sum W(y)"))
+                              _nd("total energy H = sum v^2/2 + sum W(y)", **check))
     if isinstance(initial, dict):
         for key, dim, what in (("strain", "n", "initial contact strain y_n(0)"),
                                ("displacement", "bead", "initial bead displacement u_n(0)"),

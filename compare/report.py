@@ -262,6 +262,24 @@ def _computed_blocks(result, level: int = 2) -> list:
     return [Heading("How this was computed", level), Table(("", "value"), tuple(rows))]
 
 
+def _lattice_blocks(result, level: int = 2) -> list:
+    """The lattice run's cost and energy bookkeeping (:meth:`SceneResult.lattice_stats`)."""
+    stats = result.lattice_stats() if hasattr(result, "lattice_stats") else None
+    if not stats:
+        return []
+    rows = [("integrator", f"{stats['integrator']}, dt = {_fmt(stats['dt'])}"),
+            ("steps", f"{stats['steps']} ({stats['force_evaluations']} force evaluations, "
+                      f"{_fmt(stats['wall_seconds'])} s)")]
+    if stats.get("energy_check") == "conservative":
+        rows += [("energy error", f"{_fmt(stats['energy_error'])} (largest |H(t) - H(0)| / "
+                                  f"H0 over {stats['energy_samples']} samples)"),
+                 ("energy drift", f"{_fmt(stats['energy_drift'])} per unit time "
+                                  f"(+- {_fmt(stats['energy_drift_stderr'])})")]
+    else:
+        rows.append(("energy check", stats.get("energy_check", "not recorded")))
+    return [Heading("Lattice run", level), Table(("", "value"), tuple(rows))]
+
+
 def _value(r: dict) -> str:
     """A score cell: the value, and its [min, max] over the sub-bead phases."""
     if r.get("phases", 1) > 1 and r.get("min") is not None:
@@ -313,6 +331,7 @@ def _result_blocks(result, images: dict, level: int, prefix: str,
         shots[section] = Image(f"{prefix}{section}.png", caption)
     blocks = _caveat_blocks(result) + _scene_blocks(result, toml_link, level)
     blocks += _computed_blocks(result, level)
+    blocks += _lattice_blocks(result, level)
     if result.plan is not None:
         blocks += [Heading("Plan", level), Items(tuple(result.plan.describe()))]
     blocks += sensitivity_caveat(result)
@@ -357,7 +376,9 @@ def write_report(result, out, *, history: str | None = None) -> list[Path]:
                                       "[scores.json](scores.json): the score records; "
                                       "[fields.nc](fields.nc): the fields (NetCDF).")]
     scores = {"scene": result.scene.name, "caveats": list(getattr(result, "caveats", [])),
-              "versions": result.versions, "shock": result.shock, "scores": result.scores}
+              "versions": result.versions, "shock": result.shock,
+              "lattice": result.lattice_stats() if hasattr(result, "lattice_stats") else None,
+              "scores": result.scores}
     files = {"scene.toml": result.scene.to_toml(),
              "scores.json": json.dumps(_plain(scores), indent=2, allow_nan=False) + "\n",
              "fields.nc": lambda path: fields_dataset(

@@ -90,6 +90,19 @@ class SceneResult:
                 for (score, method), r in latest.items()], ("score", "method", "t", "value"))
         return out
 
+    def lattice_stats(self) -> dict | None:
+        """The lattice run's cost and energy bookkeeping (``scores.json``'s
+        ``"lattice"`` and the report's lattice table): integrator, step, steps, force
+        evaluations, wall seconds and the ``energy_*`` fields of
+        :class:`lattice.RunStats` (the relative energy error's maximum and drift per
+        unit time, or why the check does not apply); ``None`` without a lattice run."""
+        if self.lattice is None:
+            return None
+        from dataclasses import asdict
+
+        return {k: v for k, v in asdict(self.lattice.stats).items()
+                if k not in ("stopped_early", "stop_time")}
+
     def write(self, out):
         """Write ``report.md``, ``report.html``, ``scores.json``, ``fields.nc``,
         ``figures/*.png`` and ``scene.toml`` into the folder ``out``; returns the paths."""

@@ -22,10 +22,16 @@ from .plan import Plan, plan
 from .result import SceneResult
 from .scene import Scene
 
-__all__ = ["ShockWatch", "execute", "robust_records", "run"]
+__all__ = ["ENERGY_TOLERANCE", "ShockWatch", "energy_caveats", "execute", "robust_records",
+           "run"]
 
 #: Keys a robust score record adds to a pointwise one (docs/scores.md).
 SPREAD_KEYS = ("min", "max", "phases")
+#: A lattice run whose relative energy error (``stats.energy_error``) exceeds this is a
+#: caveat of the report: an energy error e moves an amplitude by about e / (p + 1)
+#: (H ~ a^(p+1) for a Hertz pulse), so 1e-3 keeps the chain's own error below 1e-3 of
+#: the amplitude, under the 1e-2 level at which the scores are read (docs/lattice.md).
+ENERGY_TOLERANCE = 1e-3
 
 
 def _one_phase(record: dict) -> dict:
@@ -81,6 +87,28 @@ def _lattice(pl: Plan, timings: dict):
                           dt=job.dt, max_steps=job.max_steps) for state in job.states[1:]]
         timings["lattice.phases"] = _time.perf_counter() - start
     return runs, detectors
+
+
+def energy_caveats(runs: list, tolerance: float = ENERGY_TOLERANCE) -> list[str]:
+    """A caveat when a lattice run's relative energy error exceeds ``tolerance``: the
+    largest over the runs (one per sub-bead phase) whose energy is conserved; runs
+    with a dashpot or a piston are not checked (``stats.energy_check``)."""
+    checked = [r for r in runs if r is not None
+               and getattr(r.stats, "energy_check", "") == "conservative"
+               and r.stats.energy_error is not None]
+    if not checked:
+        return []
+    worst = max(checked, key=lambda r: r.stats.energy_error)
+    s = worst.stats
+    if not s.energy_error > tolerance:
+        return []
+    where = "" if len(runs) == 1 else f" (the largest over the {len(runs)} phases)"
+    dt = "adaptive" if s.dt is None else f"dt = {s.dt:.4g}"
+    return [f"the lattice run's relative energy error reached {s.energy_error:.2g}{where}, "
+            f"beyond the stated level {tolerance:g}, drift {s.energy_drift:+.2g} per unit "
+            f"time; {s.integrator} ({dt}) does not keep the chain's energy here: the "
+            "lattice side of every score carries that error (a smaller `dt`, or "
+            "`integrator = \"verlet\"` where contacts open)"]
 
 
 def _shock_times(pl: Plan, run, detectors) -> ShockTimes:
@@ -239,7 +267,8 @@ def execute(pl: Plan, timings: dict | None = None) -> SceneResult:
     timings["total"] = timings.get("plan", 0.0) + _time.perf_counter() - start
     return SceneResult(scene=pl.scene, plan=pl, lattice=runs[0], continuum=fields[0],
                        aligned=aligned, shock=shock, scores=records, timings=timings,
-                       versions=versions(), caveats=list(pl.caveats))
+                       versions=versions(),
+                       caveats=list(pl.caveats) + energy_caveats(runs, ENERGY_TOLERANCE))
 
 
 def run(scene: Scene | str) -> SceneResult:
