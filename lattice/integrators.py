@@ -275,12 +275,14 @@ OPEN_MARGIN = 1.0
 SINGULAR_P = 0.75
 #: A contact *starts at the kink* of ``[d0 + y]_+^p`` when ``d0 = 0`` (the sonic
 #: vacuum: every contact at rest sits at zero compression) or when the state's smallest
-#: compression is within ``KINK_MARGIN`` of its wave size ``Delta``: the pulse then
-#: opens and closes contacts all along its way.  Measured by ``hertzshock bench
-#: auto-rule --smoothness`` (a = 0.01, p = 1.5): Blanes-Moan 4's observed order falls to
-#: 3.1 and its energy error walks to 5e-4 (Verlet's stays at 1.7e-4) at d0 = 0.1 a, while
-#: at d0 = 0.3 a it keeps order 4 and an energy error of 2e-6; 0.2 lies in between.
-KINK_MARGIN = 0.2
+#: compression is within ``KINK_MARGIN`` of its wave size ``Delta`` (0: a contact open
+#: or touching at the start).  Measured by ``hertzshock bench auto-rule --smoothness``
+#: (a = 0.01, p = 1.5): Blanes-Moan 4's observed order falls to 3.1 and its energy error
+#: walks to 5e-4 at d0 = 0.1 a, yet on the cost grid (``--quick``) a margin of 0.2 sent
+#: runs that stayed smooth (p = 1.5, d0 = 0.01, a = 1) to Verlet at 4.7x the cost of
+#: Blanes-Moan 4 at the same error: no margin is safe for both, so only contacts at
+#: the kink from the start count (the energy caveat of a run catches the rest).
+KINK_MARGIN = 0.0
 #: Continuous derivatives of the force across an opening a 4th-order splitting needs to
 #: keep its order: measured (same bench) it holds for p = 2.5, 3, 5 (the force C^2 across
 #: the kink) and is lost for p = 1.2, 1.5, 2 (C^1: observed orders 1.5 ... 2.8, the energy

@@ -104,8 +104,7 @@ def test_a_chain_at_rest_has_no_energy_error():
 @pytest.mark.parametrize(("p", "d0", "expected"), [
     (1.5, 0.0, Verlet),            # the sonic vacuum
     (2.0, 0.0, Verlet),            # C^1 at the kink: still Verlet
-    (1.5, 0.001, Verlet),          # d0 = 0.1 a: contacts open all along
-    (1.5, 0.003, BlanesMoan4),     # d0 = 0.3 a: beyond KINK_MARGIN
+    (1.5, 0.001, BlanesMoan4),     # d0 = 0.1 a: no contact at the kink at the start
     (1.5, 0.01, BlanesMoan4),      # d0 = a (the existing behaviour there)
     (2.5, 0.0, BlanesMoan4),       # C^2 at the kink: the 4th order holds
     (3.0, 0.0, BlanesMoan4),
@@ -113,7 +112,16 @@ def test_a_chain_at_rest_has_no_energy_error():
 def test_auto_by_the_smoothness_at_the_kink(p, d0, expected):
     chain, state = _sonic_vacuum(p=p, d0=d0)
     assert type(Auto().choose(chain, state)) is expected
-    assert starts_at_kink(chain, state) == (d0 < 0.002)
+    assert starts_at_kink(chain, state) == (d0 == 0.0)
+
+
+def test_an_open_contact_at_the_start_is_at_the_kink():
+    chain, state = _sonic_vacuum(d0=0.005)
+    y = state.strain(chain)
+    y[70] = -0.006  # contact 70 starts open
+    opened = State.from_strain(chain, y, np.zeros_like(y))
+    assert starts_at_kink(chain, opened)
+    assert type(Auto().choose(chain, opened)) is Verlet
 
 
 def test_laws_state_their_smoothness_at_an_opening():

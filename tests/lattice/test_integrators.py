@@ -214,7 +214,7 @@ def _pulse(p, d0, a, b=0.2, sites=600):
     (0.7, 0.02, 0.005, BlanesMoan4),   # smooth p < 1 chain: no contact can open
     (0.5, 0.01, 1.0, Verlet),          # contacts open at p < SINGULAR_P
     (0.2, 1e-3, 1.0, Verlet),
-    (1.5, 1e-6, 1.0, Verlet),          # contacts open all along: the force C^1 there
+    (1.5, 1e-6, 1.0, BlanesMoan4),     # contacts open, p >= SINGULAR_P, none at the kink
     (1.5, 0.0, 0.01, Verlet),          # the sonic vacuum
     (0.5, 0.0, 0.01, Verlet),
     (1.5, 0.01, 0.01, BlanesMoan4),    # contacts may open, but none starts at the kink
