@@ -33,7 +33,9 @@ reports the relative energy error's maximum, its least-squares drift per unit ti
 times the run's length, and its maxima over the first and second halves; and the
 observed order of the strain at ``t = 5000 h`` (after the pulse has met the walls),
 ``log2(e(H/2) / e(H/4))`` with ``e`` the largest strain difference from the same
-method at ``H/32`` and ``H`` the method's equal-cost step::
+method at ``H/32`` and ``H`` the method's equal-cost step; and, at the same time, the
+strain error of the equal-cost run itself against one common reference (Verlet at
+``h/64``), over the amplitude: what the scores see::
 
     hertzshock bench auto-rule --smoothness [--steps 100000] [--json FILE]
 """
@@ -157,18 +159,23 @@ def smoothness(p: float, d0: float, steps: int) -> dict:
     h = SMOOTH_H_OMEGA / omega_max(chain, state)
     row = {"p": p, "d0": d0, "a": SMOOTH_A, "steps": steps, "t_end": steps * h,
            "auto": Auto().choose(chain, state).name, "methods": {}}
+    t_o = ORDER_STEPS * h
+    ref = simulate(chain, state, [t_o], integrator=INTEGRATORS["verlet"](dt=h / 64))
     for name in SMOOTH_METHODS:
-        dt = h * len(INTEGRATORS[name].a)
+        cls = INTEGRATORS[name]
+        dt = h * len(cls.a)
+        strain = simulate(chain, state, [t_o], integrator=cls(dt=dt)).strain[-1]
         row["methods"][name] = energy_record(chain, state, name, dt, steps * h) | {
-            "order": observed_order(chain, state, name, dt, ORDER_STEPS * h),
-            "declared_order": INTEGRATORS[name].order}
+            "order": observed_order(chain, state, name, dt, t_o),
+            "strain_error": float(np.max(np.abs(strain - ref.strain[-1]))) / SMOOTH_A,
+            "declared_order": cls.order}
     return row
 
 
 def smoothness_table(rows: list[dict]) -> str:
     short = {"verlet": "V", "yoshida4": "Y4", "blanes_moan4": "BM4"}
     head = ["p", "d0 / a", "auto"]
-    for key in ("energy max", "drift over run", "order"):
+    for key in ("energy max", "drift over run", "order", "strain error"):
         head += [f"{key} {short[m]}" for m in SMOOTH_METHODS]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for r in rows:
@@ -177,6 +184,7 @@ def smoothness_table(rows: list[dict]) -> str:
         cells += [f"{ms[m]['max']:.1e}" for m in SMOOTH_METHODS]
         cells += [f"{ms[m]['drift_over_run']:+.1e}" for m in SMOOTH_METHODS]
         cells += [f"{ms[m]['order']:.2f}" for m in SMOOTH_METHODS]
+        cells += [f"{ms[m]['strain_error']:.1e}" for m in SMOOTH_METHODS]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

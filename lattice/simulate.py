@@ -140,6 +140,9 @@ class LatticeRun:
                 ("integrator", f"{s.integrator}, dt = {s.dt}"),
                 ("cost", f"{s.steps} steps, {s.force_evaluations} force evaluations, "
                          f"{s.wall_seconds:.3g} s"),
+                ("energy error", f"{s.energy_error:.3g} (drift {s.energy_drift:+.3g} per "
+                                 "unit time)" if s.energy_error is not None
+                 else s.energy_check),
                 ("space-time record", "none" if self.record_t is None
                  else f"{self.record_t.size} times")]
         return _html_table("LatticeRun", rows)
