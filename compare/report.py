@@ -268,8 +268,7 @@ def _lattice_blocks(result, level: int = 2) -> list:
     if not stats:
         return []
     rows = [("integrator", f"{stats['integrator']}, dt = {_fmt(stats['dt'])}"),
-            ("steps", f"{stats['steps']} ({stats['force_evaluations']} force evaluations, "
-                      f"{_fmt(stats['wall_seconds'])} s)")]
+            ("steps", f"{stats['steps']} ({stats['force_evaluations']} force evaluations)")]
     if stats.get("energy_check") == "conservative":
         rows += [("energy error", f"{_fmt(stats['energy_error'])} (largest |H(t) - H(0)| / "
                                   f"H0 over {stats['energy_samples']} samples)"),

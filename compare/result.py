@@ -93,15 +93,16 @@ class SceneResult:
     def lattice_stats(self) -> dict | None:
         """The lattice run's cost and energy bookkeeping (``scores.json``'s
         ``"lattice"`` and the report's lattice table): integrator, step, steps, force
-        evaluations, wall seconds and the ``energy_*`` fields of
-        :class:`lattice.RunStats` (the relative energy error's maximum and drift per
-        unit time, or why the check does not apply); ``None`` without a lattice run."""
+        evaluations and the ``energy_*`` fields of :class:`lattice.RunStats` (the
+        relative energy error's maximum and drift per unit time, or why the check does
+        not apply); ``None`` without a lattice run.  Wall seconds are left out (they
+        are the report's timings): a rerun reproduces these bit for bit."""
         if self.lattice is None:
             return None
         from dataclasses import asdict
 
         return {k: v for k, v in asdict(self.lattice.stats).items()
-                if k not in ("stopped_early", "stop_time")}
+                if k not in ("wall_seconds", "stopped_early", "stop_time")}
 
     def write(self, out):
         """Write ``report.md``, ``report.html``, ``scores.json``, ``fields.nc``,
