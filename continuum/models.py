@@ -44,6 +44,14 @@ class Model:
     theory : str
         The prediction of its own Riemann problem, a key of
         :data:`continuum.whitham.PREDICTIONS`.
+    simple_wave_exact : bool
+        Whether, before breaking, its solution from simple-wave data (a pulse moving one
+        way, its methods' default initial velocity) is the Burgers model's, so that the
+        exact Burgers methods are its exact references up to ``T_s``. True of the
+        p-system: a simple wave keeps the Riemann invariant ``W = -(f(Y) - f(0))``, and
+        then ``Y_T + f(Y)_X = 0`` holds exactly (:mod:`continuum.psystem`); past the
+        shock its Lax shock differs from the Burgers one (a reflected wave, another
+        speed). False of a dispersive model, whose solution differs at ``O(eps^2)``.
     """
 
     name: str
@@ -51,6 +59,7 @@ class Model:
     unknowns: tuple[str, ...]
     dispersive: bool
     theory: str
+    simple_wave_exact: bool = False
 
     def methods(self) -> tuple[str, ...]:
         """The registered methods solving this model, in registry order."""
@@ -66,9 +75,11 @@ class Model:
 #: Model name -> :class:`Model`.
 MODELS: dict[str, Model] = {m.name: m for m in (
     Model(name="burgers", equation="Y_T + f(Y)_X = 0, the one-way quasi-continuum",
-          unknowns=("strain",), dispersive=False, theory="burgers_shock"),
+          unknowns=("strain",), dispersive=False, theory="burgers_shock",
+          simple_wave_exact=True),
     Model(name="p_system", equation="Y_T = W_X, W_T = F(d0 + Y)_X",
-          unknowns=("strain", "velocity"), dispersive=False, theory="psystem_shock"),
+          unknowns=("strain", "velocity"), dispersive=False, theory="psystem_shock",
+          simple_wave_exact=True),
     Model(name="long_wave",
           equation="the p-system with the stress F + eps^2 F_XX / 12 (regularized)",
           unknowns=("strain", "velocity"), dispersive=True, theory="fit_longwave"),

@@ -55,6 +55,9 @@ class ContinuumCase:
         set), the one valid before breaking up to ``T_s`` and the other after it.
     t_s : float
         The predicted breaking time (for labels).
+    eps : float
+        The scene's long-wave scale, the dispersive length a long-wave method takes
+        (default 1).
     """
 
     name: str
@@ -65,6 +68,7 @@ class ContinuumCase:
     time: float
     reference: str
     t_s: float = math.nan
+    eps: float = 1.0
 
     def __post_init__(self) -> None:
         allowed = tuple(exact_references().values())
@@ -160,6 +164,7 @@ def continuum_cases(scene, times=None) -> list[ContinuumCase]:
     p, d0, a, b, direction = _scene_numbers(scene)
     flux = Flux(p=p, delta0=d0, direction=direction)
     profile = Sech(a=a, b=b, center=0.0)
+    eps = float(scene.eps)
     t_s = shock_time(flux, profile).time
     if times is None:
         if not math.isfinite(t_s):
@@ -179,7 +184,7 @@ def continuum_cases(scene, times=None) -> list[ContinuumCase]:
         lo, hi = (-width, width + travel) if direction > 0 else (-width - travel, width)
         ref = refs["before"] if t <= t_s else refs["after"]
         out.append(ContinuumCase(name=name, flux=flux, profile=profile, x_min=lo, x_max=hi,
-                                 time=t, reference=ref, t_s=t_s))
+                                 time=t, reference=ref, t_s=t_s, eps=eps))
     return out
 
 

@@ -34,6 +34,7 @@ import numpy as np
 
 from .._checks import integer
 from .cases import EXACT_FLOOR, REFERENCE_FLOOR, ContinuumCase, LatticeCase
+from .own import ORDER_TOLERANCE, expectation, judge, model_series
 
 __all__ = ["METRICS", "TARGETS", "Order", "StudyResult", "continuum_methods",
            "converge", "cost_of_accuracy", "lattice_methods", "observed_order",
@@ -87,12 +88,16 @@ class Order:
         The method's declared order (``inf`` for exact methods).
     points : int
         Errors used by the fit.
+    stderr : float
+        Standard error of the fitted slope (NaN with < 3 points): the scatter of the
+        points about the line, the noise of the fit.
     """
 
     pairwise: tuple[float, ...]
     fitted: float
     declared: float
     points: int
+    stderr: float = math.nan
 
 
 def observed_order(h: Sequence[float], errors: Sequence[float], declared: float = math.nan,
@@ -112,10 +117,16 @@ def observed_order(h: Sequence[float], errors: Sequence[float], declared: float 
     ok = np.isfinite(e) & (e > floor) & np.isfinite(h) & (h > 0)
     pairs = tuple(float(math.log(e[k] / e[k + 1]) / math.log(h[k] / h[k + 1]))
                   for k in range(e.size - 1) if ok[k] and ok[k + 1])
-    fitted = (float(np.polyfit(np.log(h[ok]), np.log(e[ok]), 1)[0]) if ok.sum() >= 2
-              else math.nan)
+    fitted, stderr = math.nan, math.nan
+    if ok.sum() >= 2:
+        x, y = np.log(h[ok]), np.log(e[ok])
+        fitted, icept = (float(c) for c in np.polyfit(x, y, 1))
+        if ok.sum() >= 3:
+            resid = y - (fitted * x + icept)
+            sxx = float(np.sum((x - x.mean()) ** 2))
+            stderr = math.sqrt(float(np.sum(resid**2)) / (x.size - 2) / sxx)
     return Order(pairwise=pairs, fitted=fitted, declared=float(declared),
-                 points=int(ok.sum()))
+                 points=int(ok.sum()), stderr=stderr)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -140,6 +151,14 @@ class StudyResult:
         What was studied, for charts and tables: the scene and its parameters
         (``"fig1c: p = 1.5, delta0 = 0.01, a = 0.01, b = 0.3, eps = 1"``) when the study
         ran on a scene; empty for explicit cases.
+    info : dict
+        ``{case: {method: dict}}``: the series' ``model``, ``reference`` (what its errors
+        are measured against, in words) and ``reference_kind`` (``"exact"``, ``"own
+        finest level"``, ``"dop853"``), ``discrepancy`` (``{metric: value}``: its own
+        reference against the exact Burgers solution, the model discrepancy, continuum
+        only), ``stopped`` (why its ladder ended early, or None), ``expected`` (the
+        order it should show, :func:`compare.studies.own.expectation`) and ``verdict``
+        (``{"ok", "words"}``, :func:`compare.studies.own.judge`).
     """
 
     kind: str
@@ -148,6 +167,7 @@ class StudyResult:
     metric: str = "l1"
     repeats: int = 1
     label: str = ""
+    info: dict = field(default_factory=dict)
 
     def series(self, case: str, method: str) -> list[dict]:
         """The records of one series, coarsest first."""
@@ -310,6 +330,12 @@ def _series(case, method: str, levels: int, repeats: int, warmup: bool, first, o
     return records
 
 
+def _solver(method: str):
+    from continuum.solve import SOLVERS
+
+    return SOLVERS[method]
+
+
 def _check_options(options) -> dict:
     """``{solver name: {option: value}}``, each set checked by building the solver: a bad
     option is an error here, not a study of failed runs."""
@@ -347,28 +373,37 @@ def _study(kind, cases, *, methods, levels, repeats, warmup, cells, dt, metric, 
         raise ValueError(f"`dt` must be a finite number with 0 < dt, got {dt!r}")
     options = _check_options(options)
     cont, latt = split_methods(methods)
-    records, orders = [], {}
+    records, orders, info = [], {}, {}
     for case in _cases(cases):
         if isinstance(case, ContinuumCase):
             c0 = int(cells) if cells is not None else default_cells(case)
             # each grid has its own exact reference: the exact cell averages on it
-            refs = [solve(case.flux, case.profile, case.grid(c0 * 2**k), [case.time],
-                          method=case.reference).strain[-1] for k in range(levels)]
-            runs = [(m, [_series(case, m, 1, repeats, warmup and k == 0, c0 * 2**k,
-                                 options, (refs[k], None))[0] for k in range(levels)])
-                    for m in cont]
+            refs = ([solve(case.flux, case.profile, case.grid(c0 * 2**k), [case.time],
+                           method=case.reference).strain[-1] for k in range(levels)]
+                    if cont else [])
+            runs = [(m, *model_series(case, m, levels=levels, repeats=repeats,
+                                      warmup=warmup, c0=c0, options=options,
+                                      burgers=refs, metric=metric)) for m in cont]
         else:
             ref = case.reference_strain() if latt else None
-            runs = [(m, _series(case, m, levels, repeats, warmup, dt, options, (ref, None)))
-                    for m in latt]
-        for method, recs in runs:
+            runs = [(m, _series(case, m, levels, repeats, warmup, dt, options, (ref, None)),
+                     {"model": "chain", "reference": case.reference,
+                      "reference_kind": "exact" if case.exact is not None else "dop853",
+                      "stopped": None}) for m in latt]
+        for method, recs, about in runs:
             records += recs
-            floor = REFERENCE_FLOOR if case.reference == "dop853" else EXACT_FLOOR
-            orders.setdefault(case.name, {})[method] = observed_order(
-                [r["h"] for r in recs], [r[metric] for r in recs],
-                declared=recs[0]["declared_order"], floor=floor)
+            exact = about["reference_kind"] == "exact"
+            floor = EXACT_FLOOR if exact else REFERENCE_FLOOR
+            order = observed_order([r["h"] for r in recs], [r[metric] for r in recs],
+                                   declared=recs[0]["declared_order"], floor=floor)
+            orders.setdefault(case.name, {})[method] = order
+            expected = (expectation(case, _solver(method)) if isinstance(case, ContinuumCase)
+                        else {"kind": "declared", "text": f"{order.declared:g} +- "
+                              f"{ORDER_TOLERANCE:g}"})
+            info.setdefault(case.name, {})[method] = about | {
+                "expected": expected, "verdict": judge(order, expected)}
     return StudyResult(kind=kind, records=records, orders=orders, metric=metric,
-                       repeats=repeats, label=_label(cases))
+                       repeats=repeats, label=_label(cases), info=info)
 
 
 _COMMON = """

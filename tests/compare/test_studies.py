@@ -195,7 +195,7 @@ def test_writers_produce_tables_csv_and_figures(tmp_path):
     assert {p.name for p in paths} == {"convergence.md", "convergence.csv",
                                        "convergence.png", "study.json"}
     text = (tmp_path / "c" / "convergence.md").read_text()
-    assert "| `verlet` | 2 |" in text and "Cost of accuracy" in text
+    assert "| `verlet` | chain | toda | 2 |" in text and "Cost of accuracy" in text
     paths = write_work_precision(res, tmp_path / "w")
     assert (tmp_path / "w" / "wp_lattice.png").stat().st_size > 1000
     back = read_csv(tmp_path / "w" / "work_precision.csv")
