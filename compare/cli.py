@@ -489,6 +489,15 @@ def _add_studies(sub) -> None:
         _add_out(c)
         _add_json(c, "the list of files written")
         _writer_options(c)
+        if name == "converge":
+            c.add_argument("--continuum-limit", action="store_true",
+                           help="instead of the methods: the chain's own convergence to "
+                                "its continuum, the pulse widened (eps halved) --levels "
+                                "times, scored at 0.5 and 1.5 T_s (continuum_limit.md, "
+                                ".csv, .png)")
+            c.add_argument("--window", type=int, default=9,
+                           help="with --continuum-limit: the local average's width past "
+                                "breaking, in beads (odd; default: 9)")
         if name == "work-precision":
             c.add_argument("--repeats", type=int, default=3,
                            help="runs per resolution, minimum time kept (default: 3)")
@@ -507,7 +516,16 @@ def _study_locked(args, out) -> int:
     from . import study_report
     from .studies import converge, work_precision
 
-    if args.command == "converge":
+    if args.command == "converge" and args.continuum_limit:
+        from .studies import continuum_limit
+
+        if args.methods:
+            raise ValueError("`--methods` does not apply with --continuum-limit (the chain "
+                             "runs with the scene's [solvers.lattice] integrator), got "
+                             f"{' '.join(args.methods)}")
+        limit = continuum_limit(args.scene, levels=args.levels, window=args.window)
+        paths = study_report.write_continuum_limit(limit, out, meta={"scene": args.scene})
+    elif args.command == "converge":
         result = converge(args.scene, methods=args.methods, levels=args.levels)
         paths = study_report.write_convergence(result, out,
                                                meta={"scene": args.scene})

@@ -18,7 +18,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import LogFormatterSciNotation
 
-__all__ = ["convergence_figure", "shock_time_figure", "work_precision_figure"]
+__all__ = ["continuum_limit_figure", "convergence_figure", "shock_time_figure",
+           "work_precision_figure"]
 
 METRIC_LABEL = {"l1": "relative L1 error", "l2": "relative L2 error",
                 "linf": "relative max error"}
@@ -220,4 +221,75 @@ def shock_time_figure(records, label: str = "",
     ax.invert_xaxis()
     ax.set_title("cost of knowing T_s to x" + (f": {label}" if label else ""), fontsize=9)
     ax.legend(fontsize=7)
+    return fig
+
+
+def _fit_line(ax, x, e, order, color):
+    """The fitted line ``e = C x^q`` through the points' geometric mean, dashed."""
+    x, e = np.asarray(x, float), np.asarray(e, float)
+    ok = np.isfinite(e) & (e > 0)
+    if ok.sum() < 2 or not math.isfinite(order):
+        return
+    xm, em = math.exp(np.mean(np.log(x[ok]))), math.exp(np.mean(np.log(e[ok])))
+    xx = np.array([x[ok].min(), x[ok].max()])
+    ax.loglog(xx, em * (xx / xm) ** order, "--", color=color, lw=0.8)
+
+
+def continuum_limit_figure(result) -> Figure:
+    """The chain against its continuum as the pulse widens: log-log score against the
+    pulse's rate per bead ``b eps``, with the fitted slopes (dashed). Left: before
+    breaking, pointwise, each score at the chain's alignment (contact ``n`` at
+    ``X = eps n``, solid) and L1 at the half-bead offsets (dotted). Right: past breaking,
+    the local average over the study's window against the entropy solution (solid) and
+    the pointwise scores (dotted).
+
+    Parameters
+    ----------
+    result : compare.studies.LimitResult
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = Figure(figsize=(9.6, 4.2), layout="constrained")
+    axes = fig.subplots(1, 2)
+    panels = (("before", (("pointwise", "-"),)),
+              ("after", (("averaged", "-"), ("pointwise", ":"))))
+    for ax, (when, comps) in zip(axes, panels, strict=True):
+        recs = [r for r in result.records if r["when"] == when]
+        if not recs:
+            continue
+        for comp, style in comps:
+            for i, score in enumerate(("l1", "l2", "linf")):
+                rs = [r for r in recs if r["comparison"] == comp and r["offset"] == 0.0]
+                if not rs:
+                    continue
+                x = [r["b_per_bead"] for r in rs]
+                e = [r[score] for r in rs]
+                o = result.orders[when][comp][0.0][score]
+                what = f"{comp}, " if when == "after" else ""
+                ax.loglog(x, e, "o", ls=style, ms=3, color=f"C{i}",
+                          label=f"{what}{score} (order {_num(o.fitted, '.2f')})")
+                if style == "-":
+                    _fit_line(ax, x, e, o.fitted, f"C{i}")
+        if when == "before":
+            for j, off in enumerate(o for o in result.orders[when]["pointwise"] if o != 0.0):
+                rs = [r for r in recs if r["comparison"] == "pointwise" and r["offset"] == off]
+                o = result.orders[when]["pointwise"][off]["l1"]
+                ax.loglog([r["b_per_bead"] for r in rs], [r["l1"] for r in rs], "s:",
+                          ms=3, color=f"C{3 + j}",
+                          label=f"l1, X = eps (n {off:+g}) (order {_num(o.fitted, '.2f')})")
+        _slopes(ax, [r["b_per_bead"] for r in recs], [r["l1"] for r in recs],
+                (1, 2) if when == "before" else (1,))
+        _ticks(ax)
+        ax.set_xlabel("pulse rate per bead b eps (eps = X per bead; halved per level)")
+        ax.set_ylabel("score relative to a (lattice against exact continuum)")
+        frac = recs[0]["fraction"]
+        ref = recs[0]["reference"]
+        extra = (f"; average over {result.window} beads" if when == "after" else
+                 "; contact n at X = eps n")
+        ax.set_title(f"{when} breaking: T = {frac:g} T_s (exact: {ref}){extra}", fontsize=8)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"continuum limit of the chain: {result.label} (integrator "
+                 f"{result.integrator}; dashed: fitted slopes)", fontsize=9)
     return fig
