@@ -22,6 +22,7 @@ from .cases import (
     lattice_case,
     toda_case,
 )
+from .limit import LimitResult, continuum_limit, moving_average
 from .series import (
     METRICS,
     TARGETS,
@@ -37,7 +38,6 @@ from .series import (
     split_methods,
     work_precision,
 )
-from .limit import LimitResult, continuum_limit, moving_average
 from .shock import shock_time_costs
 
 __all__ = [

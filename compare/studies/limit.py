@@ -21,7 +21,12 @@ scores are taken at fixed fractions of the breaking time ``T_s``:
   the contacts within ``(window - 1) / 2`` of each one, the chain's zero strain beyond
   its ends), the same average at every level, so its width in ``X`` is
   ``window * eps_k`` and shrinks with the spacing. (The toolkit has no averaged score
-  in :mod:`compare.scores`; this average is the study's own.)
+  in :mod:`compare.scores`; this average is the study's own.) No order is expected
+  there: the window smears the jump over ``O(eps)`` (first order), but the wave train's
+  modulated zone keeps a width of order ``T`` in ``X`` as ``eps -> 0`` (the
+  zero-dispersion limit), where the chain's local mean need not be the entropy
+  solution; measured, the average's L1 order is about 1 over the first levels and
+  falls to 0.5-0.6 at the finest (docs/studies.md).
 
 **Alignment.** Contact ``n`` sits at ``X = eps (n + offset)``. The chain starts from
 ``y_n(0) = Y0(eps n)``, so ``offset = 0`` is the convention that matches its data; the
@@ -49,9 +54,9 @@ OFFSETS = (0.0, 0.5, -0.5)
 WINDOW = 9
 SCORE_NAMES = ("l1", "l2", "linf")
 #: The order expected of each comparison (the ``declared`` of its orders): 2 before
-#: breaking (the O(eps^2) of the long-wave expansion); past it 1 for the average (its
-#: window, ``window * eps`` wide in X, smears the jump over O(eps)); none pointwise.
-EXPECTED = {("before", "pointwise"): 2.0, ("after", "averaged"): 1.0,
+#: breaking (the O(eps^2) of the long-wave expansion); none past it (measured: the
+#: average converges at about 1 over the first levels, then slows, module docstring).
+EXPECTED = {("before", "pointwise"): 2.0, ("after", "averaged"): math.nan,
             ("after", "pointwise"): math.nan}
 #: Half-width kept around the pulse, in units of 1/b (sech tail ~ exp(-28)).
 TAIL_WIDTHS = 28.0
@@ -113,9 +118,9 @@ def _setup(scene, eps: float, t_end: float, t_s: float):
     """The chain and its simple-wave state at spacing ``eps``, long enough for the pulse
     (``TAIL_WIDTHS / b`` each side) and its travel to ``t_end`` (continuum time)."""
     from continuum import Sech
+    from lattice import State
 
     from ..bridge import build_chain
-    from lattice import State
 
     ini, direction = scene.initial, scene.initial["direction"]
     a, b = ini["a"], ini["b"]

@@ -42,6 +42,9 @@ import math
 
 import numpy as np
 
+from . import _run
+from ._run import METRICS, relative_errors
+
 __all__ = ["NOISE_FLOOR", "ORDER_TOLERANCE", "REFINEMENTS", "WELL_POSED", "expectation",
            "judge", "model_series", "reference_kind", "study_options"]
 
@@ -146,17 +149,15 @@ def model_series(case, method: str, *, levels: int, repeats: int, warmup: bool, 
     from continuum import solve
     from continuum.solve import SOLVERS
 
-    from . import series
     from .cases import EXACT_FLOOR
-    from .series import METRICS, relative_errors
 
     cls = SOLVERS[method]
     opts = study_options(cls, case, options.get(method, {}))
     kind = reference_kind(case, cls, opts)
     cells = [c0 * 2**k for k in range(levels)]
     ladder = cells + ([c0 * 2**(levels - 1 + REFINEMENTS)] if kind != "exact" else [])
-    run = series._continuum_runner(case, method, opts)
-    failures = series._failures()
+    run = _run.continuum_runner(case, method, opts)
+    failures = _run.failures()
     if warmup:  # compile and fill caches off the record
         try:
             run(cells[0])

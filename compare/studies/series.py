@@ -33,6 +33,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._checks import integer
+from ._run import METRICS, relative_errors
+from ._run import failures as _failures
 from .cases import EXACT_FLOOR, REFERENCE_FLOOR, ContinuumCase, LatticeCase
 from .own import ORDER_TOLERANCE, expectation, judge, model_series
 
@@ -40,8 +42,6 @@ __all__ = ["METRICS", "TARGETS", "Order", "StudyResult", "continuum_methods",
            "converge", "cost_of_accuracy", "lattice_methods", "observed_order",
            "relative_errors", "scene_label", "split_methods", "work_precision"]
 
-#: Error metrics of a record, all relative to the reference's norm.
-METRICS = ("l1", "l2", "linf")
 #: Error targets of the cost-of-accuracy table.
 TARGETS = (1e-2, 1e-3, 1e-4)
 #: The adaptive integrator's first tolerance and its factor per level.
@@ -63,15 +63,6 @@ def lattice_methods() -> tuple[str, ...]:
     from lattice import INTEGRATORS
 
     return tuple(name for name in INTEGRATORS if name != "auto")
-
-
-def relative_errors(y, ref, dx: float = 1.0) -> dict[str, float]:
-    """``{"l1", "l2", "linf"}`` of ``y`` against ``ref`` (same shape), relative."""
-    d = np.abs(np.asarray(y, dtype=float) - np.asarray(ref, dtype=float))
-    r = np.abs(np.asarray(ref, dtype=float))
-    return {"l1": float(np.sum(d) / np.sum(r)),
-            "l2": float(np.sqrt(np.sum(d**2) / np.sum(r**2))),
-            "linf": float(np.max(d) / np.max(r))}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -248,22 +239,6 @@ def default_dt(case: LatticeCase, method: str) -> float:
     return 2.0 ** math.floor(math.log2(0.5 * bound)) if math.isfinite(bound) else 0.1
 
 
-def _failures():
-    from ..errors import RUN_ERRORS
-
-    return (*RUN_ERRORS, ValueError)
-
-
-def _continuum_runner(case: ContinuumCase, method: str, options: dict):
-    from continuum import solve
-
-    def run(cells):
-        grid = case.grid(cells)
-        field = solve(case.flux, case.profile, grid, [case.time], method=method, **options)
-        return field.strain[-1], field.stats.wall_seconds, field.stats.steps
-    return run
-
-
 def _lattice_runner(case: LatticeCase, method: str):
     from lattice import DOP853, simulate
 
@@ -280,30 +255,23 @@ def _lattice_runner(case: LatticeCase, method: str):
 
 def _series(case, method: str, levels: int, repeats: int, warmup: bool, first, options,
             reference) -> list[dict]:
-    """The records of one method on one case (see the module docstring)."""
-    from continuum.solve import SOLVERS
+    """The records of one lattice integrator on one chain case (see the module
+    docstring; a continuum method's series is :func:`compare.studies.own.model_series`,
+    against its own model)."""
     from lattice import INTEGRATORS
 
     failures = _failures()
-    if isinstance(case, ContinuumCase):
-        runner = _continuum_runner(case, method, options.get(method, {}))
-        kind, declared = "cells", SOLVERS[method].order
-        c0 = first if first is not None else default_cells(case)
-        resolutions = [int(c0) * 2**k for k in range(levels)]
-        h = [(case.x_max - case.x_min) / c for c in resolutions]
-        family = "continuum"
+    runner = _lattice_runner(case, method)
+    declared = INTEGRATORS[method].order
+    family = "lattice"
+    if method == "dop853":  # error against rtol: ideally proportional (slope 1)
+        kind, declared = "rtol", 1.0
+        resolutions = [RTOL0 / RTOL_FACTOR**k for k in range(levels)]
     else:
-        runner = _lattice_runner(case, method)
-        declared = INTEGRATORS[method].order
-        family = "lattice"
-        if method == "dop853":  # error against rtol: ideally proportional (slope 1)
-            kind, declared = "rtol", 1.0
-            resolutions = [RTOL0 / RTOL_FACTOR**k for k in range(levels)]
-        else:
-            kind = "dt"
-            d0 = first if first is not None else default_dt(case, method)
-            resolutions = [float(d0) / 2**k for k in range(levels)]
-        h = list(resolutions)
+        kind = "dt"
+        d0 = first if first is not None else default_dt(case, method)
+        resolutions = [float(d0) / 2**k for k in range(levels)]
+    h = list(resolutions)
     ref, dx = reference
     if warmup:  # compile and fill caches off the record
         try:

@@ -59,11 +59,15 @@ def test_a_half_bead_offset_drops_the_order_to_about_one(limit, offset):
 
 
 def test_past_breaking_the_average_converges_where_the_raw_strain_does_not(limit):
+    """Over these three levels the 9-bead average's L1 score halves per level (order
+    0.99: the window smears the jump over O(eps)); the raw strain's largest residual,
+    the wave train's peaks against a jump, does not converge at all."""
     avg = limit.order("after", "l1", comparison="averaged")
     raw = limit.order("after", "linf", comparison="pointwise")
     print("averaged l1", avg, "pointwise linf", raw)
-    assert avg.fitted == pytest.approx(1.0, abs=0.15)  # the window smears the jump: O(eps)
-    assert abs(raw.fitted) < 0.2  # the wave train's peaks do not converge to a jump
+    assert avg.fitted == pytest.approx(1.0, abs=0.15)
+    assert all(q > 0.8 for q in avg.pairwise)
+    assert abs(raw.fitted) < 0.2
     after = [r for r in limit.records if r["when"] == "after" and r["offset"] == 0.0]
     by = {(r["level"], r["comparison"]): r["l1"] for r in after}
     assert all(by[(k, "averaged")] < by[(k, "pointwise")] for k in range(3))

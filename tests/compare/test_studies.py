@@ -11,13 +11,13 @@ from compare.scene import Scene
 from compare.studies import (
     REFERENCE_FLOOR,
     ContinuumCase,
+    _run,
     continuum_cases,
     converge,
     cost_of_accuracy,
     exact_references,
     observed_order,
     relative_errors,
-    series,
     shock_time_costs,
     toda_case,
     work_precision,
@@ -57,7 +57,7 @@ def test_converge_recovers_a_synthetic_method_order(fig1c_before, monkeypatch):
             return exact * (1 + 5.0 * grid.dx**q), 1e-3, cells
         return run
 
-    monkeypatch.setattr(series, "_continuum_runner", fake)
+    monkeypatch.setattr(_run, "continuum_runner", fake)
     res = converge(fig1c_before, methods=["godunov"], levels=3, cells=100)
     order = res.orders["before"]["godunov"]
     assert order.fitted == pytest.approx(q, abs=1e-6)
@@ -105,7 +105,7 @@ def test_a_raising_solver_becomes_nan_records(fig1c_before, monkeypatch):
             return np.ones(cells), 1e-3, 1
         return run
 
-    monkeypatch.setattr(series, "_continuum_runner", broken)
+    monkeypatch.setattr(_run, "continuum_runner", broken)
     res = work_precision(fig1c_before, methods=["muscl"], levels=3, cells=100, repeats=2)
     assert [r["status"] == "ok" for r in res.records] == [True, False, False]
     assert "CFLError: synthetic failure at 200 cells" in res.records[1]["status"]

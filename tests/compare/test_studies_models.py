@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from compare.scene import Scene
-from compare.studies import continuum_cases, converge, observed_order, series
+from compare.studies import _run, continuum_cases, converge, observed_order
 from compare.studies.own import (
     NOISE_FLOOR,
     ORDER_TOLERANCE,
@@ -160,7 +160,7 @@ def test_the_ladder_stops_where_the_method_is_ill_posed_and_says_why(fig1b_cases
             return np.full(cells, 1e-3) * (1 + 1.0 / cells), 1e-3, cells
         return run
 
-    monkeypatch.setattr(series, "_continuum_runner", refusing)
+    monkeypatch.setattr(_run, "continuum_runner", refusing)
     res = converge(fig1b_cases[0], methods=["longwave_pypde"], levels=4, cells=100,
                    options={"longwave_pypde": {"form": "boussinesq"}})
     assert calls == [100, 100, 200, 400]  # warm-up, then the ladder up to the refusal
@@ -176,3 +176,37 @@ def test_the_ladder_stops_where_the_method_is_ill_posed_and_says_why(fig1b_cases
     row = next(line for line in text.splitlines() if line.startswith("| `longwave_pypde`"))
     assert "the reference / refused: ill-posed on this grid / not run (ladder stopped)" in row
     assert "Levels without an error:" in text and "the ladder stops at 400 cells" in text
+
+
+@pytest.mark.slow
+def test_cli_converge_fig1b_every_method_against_its_own_model(tmp_path):
+    """The CLI's default `converge fig1b` (4 levels, every installed method): each
+    series meets its expected order, before the shock within 0.3 of its declared order
+    and past it at most first order, except sharpclaw before the shock, which the table
+    flags (4.2 against its declared 5: WENO5-JS loses accuracy at the pulse's smooth
+    extremum); the p-system's distance to the Burgers model is its own column."""
+    import json
+
+    from compare.cli import main
+
+    out = tmp_path / "cv"
+    assert main(["converge", "fig1b", "--out", str(out)]) == 0
+    meta = json.loads((out / "study.json").read_text())
+    for case, methods in meta["series"].items():
+        for m, about in methods.items():
+            print(case, m, about["order"]["fitted"], about["verdict"]["words"])
+            if (case, m) == ("before", "sharpclaw"):
+                assert about["verdict"]["ok"] is False
+                assert 3.5 < about["order"]["fitted"] < 5
+                continue
+            assert about["verdict"]["ok"] is True, (case, m)
+    after = meta["series"]["after"]
+    for m in ("psystem_fv", "psystem_clawpack"):
+        assert after[m]["reference_kind"] == "own finest level"
+        assert after[m]["discrepancy"]["l1"] == pytest.approx(2.1e-2, rel=0.1)
+        assert after[m]["order"]["fitted"] > 0.7
+    before = meta["series"]["before"]["longwave_pypde"]
+    assert before["stopped"] is None and before["options"]["form"] == "regularized"
+    assert before["order"]["points"] == 4
+    text = (out / "convergence.md").read_text()
+    assert "| model discrepancy |" in text and "| `longwave_pypde` | long_wave |" in text
