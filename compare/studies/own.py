@@ -139,6 +139,53 @@ def _restrict(fine: np.ndarray, cells: int) -> np.ndarray:
     return fine.reshape(cells, fine.size // cells).mean(axis=1)
 
 
+def _ladder(run, ladder: list[int], repeats: int, method: str) -> dict:
+    """Run ``ladder`` (cells, coarsest first) until a level is refused as ill-posed:
+    ``{"sols", "status", "seconds", "steps", "stop"}``, one entry per level."""
+    failures = _run.failures()
+    out = {"sols": [], "status": [], "seconds": [], "steps": [], "stop": None}
+    for c in ladder:
+        y, status, best, steps = None, f"not run: {out['stop']}", math.nan, 0
+        if out["stop"] is None:
+            try:
+                best = math.inf
+                for _ in range(repeats):
+                    y, sec, steps = run(c)
+                    best = min(best, sec)
+                y, status = np.asarray(y, dtype=float), "ok"
+            except failures as exc:
+                y, status, best, steps = None, _reason(exc), math.nan, 0
+                if _ill_posed(exc):
+                    out["stop"] = (f"the ladder stops at {c} cells, where {method} is "
+                                   f"ill-posed ({str(exc).splitlines()[0]})")
+        out["sols"].append(y)
+        out["status"].append(status)
+        out["seconds"].append(best)
+        out["steps"].append(int(steps))
+    return out
+
+
+def _own_reference(case, method: str, sols: list, ladder: list[int], levels: int):
+    """The own-finest-level references of the ``levels`` series grids (None where a
+    level is the reference or finer), the reference's index and the series' info."""
+    from continuum import solve
+
+    ok = [k for k, y in enumerate(sols) if y is not None]
+    note = f"its own reference against {case.reference} (the exact Burgers solution)"
+    if not ok:
+        return [None] * levels, None, {
+            "reference": f"{method}: no level ran", "discrepancy_note": note,
+            "discrepancy": dict.fromkeys(METRICS, math.nan)}
+    last = ok[-1]
+    fine = sols[last]
+    exact = solve(case.flux, case.profile, case.grid(ladder[last]), [case.time],
+                  method=case.reference).strain[-1]
+    refs = [_restrict(fine, ladder[k]) if k < last else None for k in range(levels)]
+    return refs, last, {
+        "reference": f"{method} at {ladder[last]} cells (its own finest level)",
+        "discrepancy": relative_errors(fine, exact), "discrepancy_note": note}
+
+
 def model_series(case, method: str, *, levels: int, repeats: int, warmup: bool, c0: int,
                  options: dict, burgers: list, metric: str) -> tuple[list[dict], dict]:
     """The records of one continuum method on ``case`` against its own model's
@@ -146,10 +193,7 @@ def model_series(case, method: str, *, levels: int, repeats: int, warmup: bool, 
 
     ``burgers`` holds the exact Burgers solution on each level's grid (coarsest first).
     """
-    from continuum import solve
     from continuum.solve import SOLVERS
-
-    from .cases import EXACT_FLOOR
 
     cls = SOLVERS[method]
     opts = study_options(cls, case, options.get(method, {}))
@@ -157,78 +201,39 @@ def model_series(case, method: str, *, levels: int, repeats: int, warmup: bool, 
     cells = [c0 * 2**k for k in range(levels)]
     ladder = cells + ([c0 * 2**(levels - 1 + REFINEMENTS)] if kind != "exact" else [])
     run = _run.continuum_runner(case, method, opts)
-    failures = _run.failures()
     if warmup:  # compile and fill caches off the record
         try:
             run(cells[0])
-        except failures:
+        except _run.failures():
             pass
-    sols, status, seconds, steps, stop = [], [], [], [], None
-    for c in ladder:
-        if stop is not None:
-            sols.append(None)
-            status.append(f"not run: {stop}")
-            seconds.append(math.nan)
-            steps.append(0)
-            continue
-        try:
-            best, y, n = math.inf, None, 0
-            for _ in range(repeats):
-                y, sec, n = run(c)
-                best = min(best, sec)
-            sols.append(np.asarray(y, dtype=float))
-            status.append("ok")
-            seconds.append(best)
-            steps.append(int(n))
-        except failures as exc:
-            sols.append(None)
-            status.append(_reason(exc))
-            seconds.append(math.nan)
-            steps.append(0)
-            if _ill_posed(exc):
-                stop = (f"the ladder stops at {c} cells, where {method} is ill-posed "
-                        f"({str(exc).splitlines()[0]})")
-    info = {"model": cls.model, "reference_kind": kind, "stopped": stop,
+    done = _ladder(run, ladder, repeats, method)
+    info = {"model": cls.model, "reference_kind": kind, "stopped": done["stop"],
             "options": opts}
     if kind == "exact":
-        refs = list(burgers)
-        info["reference"] = case.reference
-        info["discrepancy"] = dict.fromkeys(METRICS, 0.0)
-        info["discrepancy_note"] = ("same model" if cls.model == "burgers" else
-                                    f"its exact solution up to T_s is the Burgers one "
-                                    f"({case.reference})")
-        last = None
+        refs, last = list(burgers), None
+        info |= {"reference": case.reference,
+                 "discrepancy": dict.fromkeys(METRICS, 0.0),
+                 "discrepancy_note": "same model" if cls.model == "burgers" else
+                 f"its exact solution up to T_s is the Burgers one ({case.reference})"}
     else:
-        ok = [k for k, y in enumerate(sols) if y is not None]
-        last = ok[-1] if ok else None
-        refs = [None] * levels
-        if last is not None:
-            fine = sols[last]
-            refs = [_restrict(fine, cells[k]) if k < last else None for k in range(levels)]
-            exact = solve(case.flux, case.profile, case.grid(ladder[last]), [case.time],
-                          method=case.reference).strain[-1]
-            info["discrepancy"] = relative_errors(fine, exact)
-            info["reference"] = f"{method} at {ladder[last]} cells (its own finest level)"
-        else:
-            info["discrepancy"] = dict.fromkeys(METRICS, math.nan)
-            info["reference"] = f"{method}: no level ran"
-        info["discrepancy_note"] = (f"its own reference against {case.reference} "
-                                    "(the exact Burgers solution)")
+        refs, last, about = _own_reference(case, method, done["sols"], ladder, levels)
+        info |= about
     records = []
     for k, c in enumerate(cells):
+        y = done["sols"][k]
         rec = {"case": case.name, "family": "continuum", "method": method,
                "resolution_kind": "cells", "resolution": c,
                "h": (case.x_max - case.x_min) / c, "time": case.time,
                "reference": info["reference"], "reference_kind": kind,
                "model": cls.model, "declared_order": cls.order,
                "model_discrepancy": info["discrepancy"][metric],
-               "seconds": seconds[k], "steps": steps[k], "status": status[k]}
-        if sols[k] is not None and refs[k] is not None:
-            rec |= relative_errors(sols[k], refs[k])
+               "seconds": done["seconds"][k], "steps": done["steps"][k],
+               "status": done["status"][k]}
+        if y is not None and refs[k] is not None:
+            rec |= relative_errors(y, refs[k])
         else:
             rec |= dict.fromkeys(METRICS, math.nan)
-            if sols[k] is not None and k == last:
+            if y is not None and k == last:
                 rec["status"] = "ok (the reference level: no error of its own)"
         records.append(rec)
-    info["floor"] = EXACT_FLOOR
     return records, info
