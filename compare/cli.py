@@ -480,8 +480,11 @@ def _add_studies(sub) -> None:
                                ("work-precision", 5, "work-precision charts of a scene")):
         c = _subcommand(sub, name, help=f"{text} (Markdown, CSV, log-log PNG)",
                            description=f"The {text}: every method at resolutions of ratio "
-                                       "2, errors against the exact solution, observed "
-                                       "orders; Markdown, CSV and log-log PNG in --out.")
+                                       "2, errors against its own model's reference (the "
+                                       "exact solution where one exists, else its own "
+                                       "finest level), the distance between models apart, "
+                                       "observed orders; Markdown, CSV and log-log PNG in "
+                                       "--out.")
         c.add_argument("scene", help="a TOML file or a built-in scene name")
         c.add_argument("--methods", nargs="+", help="solver/integrator names (default: all)")
         c.add_argument("--levels", type=int, default=levels,

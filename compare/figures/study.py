@@ -127,7 +127,10 @@ def convergence_figure(result, cases: Sequence[str] | None = None,
             kinds.add(s[0]["resolution_kind"])
             fitted = _num(result.orders[case][m].fitted, ".2f")
             color = f"C{i % 10}"
-            ax.loglog(h, e, "o-", ms=3, color=color, label=f"{m} (order {fitted})")
+            own = s[0].get("reference_kind") == "own finest level"
+            ax.loglog(h, e, "o-" if not own else "o--", ms=3, color=color,
+                      label=f"{m} (order {fitted}" + (", against its own finest level)"
+                                                      if own else ")"))
             for t, hx, _ in _extrapolated(costs, case, m):
                 ax.loglog([h[-1], hx], [e[-1], t], ":", color=color, lw=1)
                 ax.loglog([hx], [t], "o", mfc="none", color=color, ms=6)
@@ -141,9 +144,11 @@ def convergence_figure(result, cases: Sequence[str] | None = None,
         _ticks(ax)
         ax.set_xlabel(H_LABEL[kinds.pop()] if len(kinds) == 1 else "h")
         ax.set_ylabel(METRIC_LABEL[result.metric])
-        recs = result.series(case, _methods(result, case)[0])
+        recs = [r for r in result.records if r["case"] == case]
+        exact = next((r["reference"] for r in recs
+                      if r.get("reference_kind", "exact") != "own finest level"), None)
         ax.set_title(f"{case} at t = {recs[0]['time']:.4g} (reference: "
-                     f"{recs[0]['reference']})", fontsize=9)
+                     f"{exact or 'each method its own finest level'})", fontsize=9)
         ax.legend(fontsize=7)
     fig.suptitle(f"convergence: {_title(result, ', '.join(cases))}", fontsize=10)
     return fig
