@@ -123,3 +123,14 @@ def test_cli_refuses_methods_and_even_windows_with_the_limit(tmp_path, capsys):
     assert main(["converge", "fig1b", "--continuum-limit", "--window", "4", "--out",
                  str(tmp_path / "b")]) == 2
     assert "`window` must be an odd number of beads, got 4" in capsys.readouterr().err
+
+
+def test_a_left_moving_pulse_is_the_mirror_image(limit):
+    """direction = -1: the chain built from the other end, the same scores to 1 %."""
+    left = continuum_limit(_scene().replace(**{"initial.direction": -1}), levels=2,
+                           offsets=(0.0,))
+    for r in left.records:
+        right = next(x for x in limit.records if (x["level"], x["when"], x["comparison"],
+                                                  x["offset"]) == (r["level"], r["when"],
+                                                                   r["comparison"], 0.0))
+        assert r["l1"] == pytest.approx(right["l1"], rel=0.01), r
