@@ -33,14 +33,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._checks import integer
+from ._run import METRICS, relative_errors
+from ._run import failures as _failures
 from .cases import EXACT_FLOOR, REFERENCE_FLOOR, ContinuumCase, LatticeCase
+from .own import ORDER_TOLERANCE, expectation, judge, model_series
 
 __all__ = ["METRICS", "TARGETS", "Order", "StudyResult", "continuum_methods",
            "converge", "cost_of_accuracy", "lattice_methods", "observed_order",
            "relative_errors", "scene_label", "split_methods", "work_precision"]
 
-#: Error metrics of a record, all relative to the reference's norm.
-METRICS = ("l1", "l2", "linf")
 #: Error targets of the cost-of-accuracy table.
 TARGETS = (1e-2, 1e-3, 1e-4)
 #: The adaptive integrator's first tolerance and its factor per level.
@@ -64,15 +65,6 @@ def lattice_methods() -> tuple[str, ...]:
     return tuple(name for name in INTEGRATORS if name != "auto")
 
 
-def relative_errors(y, ref, dx: float = 1.0) -> dict[str, float]:
-    """``{"l1", "l2", "linf"}`` of ``y`` against ``ref`` (same shape), relative."""
-    d = np.abs(np.asarray(y, dtype=float) - np.asarray(ref, dtype=float))
-    r = np.abs(np.asarray(ref, dtype=float))
-    return {"l1": float(np.sum(d) / np.sum(r)),
-            "l2": float(np.sqrt(np.sum(d**2) / np.sum(r**2))),
-            "linf": float(np.max(d) / np.max(r))}
-
-
 @dataclass(frozen=True, kw_only=True)
 class Order:
     """Observed order of one series.
@@ -87,12 +79,16 @@ class Order:
         The method's declared order (``inf`` for exact methods).
     points : int
         Errors used by the fit.
+    stderr : float
+        Standard error of the fitted slope (NaN with < 3 points): the scatter of the
+        points about the line, the noise of the fit.
     """
 
     pairwise: tuple[float, ...]
     fitted: float
     declared: float
     points: int
+    stderr: float = math.nan
 
 
 def observed_order(h: Sequence[float], errors: Sequence[float], declared: float = math.nan,
@@ -112,10 +108,16 @@ def observed_order(h: Sequence[float], errors: Sequence[float], declared: float 
     ok = np.isfinite(e) & (e > floor) & np.isfinite(h) & (h > 0)
     pairs = tuple(float(math.log(e[k] / e[k + 1]) / math.log(h[k] / h[k + 1]))
                   for k in range(e.size - 1) if ok[k] and ok[k + 1])
-    fitted = (float(np.polyfit(np.log(h[ok]), np.log(e[ok]), 1)[0]) if ok.sum() >= 2
-              else math.nan)
+    fitted, stderr = math.nan, math.nan
+    if ok.sum() >= 2:
+        x, y = np.log(h[ok]), np.log(e[ok])
+        fitted, icept = (float(c) for c in np.polyfit(x, y, 1))
+        if ok.sum() >= 3:
+            resid = y - (fitted * x + icept)
+            sxx = float(np.sum((x - x.mean()) ** 2))
+            stderr = math.sqrt(float(np.sum(resid**2)) / (x.size - 2) / sxx)
     return Order(pairwise=pairs, fitted=fitted, declared=float(declared),
-                 points=int(ok.sum()))
+                 points=int(ok.sum()), stderr=stderr)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -140,6 +142,14 @@ class StudyResult:
         What was studied, for charts and tables: the scene and its parameters
         (``"fig1c: p = 1.5, delta0 = 0.01, a = 0.01, b = 0.3, eps = 1"``) when the study
         ran on a scene; empty for explicit cases.
+    info : dict
+        ``{case: {method: dict}}``: the series' ``model``, ``reference`` (what its errors
+        are measured against, in words) and ``reference_kind`` (``"exact"``, ``"own
+        finest level"``, ``"dop853"``), ``discrepancy`` (``{metric: value}``: its own
+        reference against the exact Burgers solution, the model discrepancy, continuum
+        only), ``stopped`` (why its ladder ended early, or None), ``expected`` (the
+        order it should show, :func:`compare.studies.own.expectation`) and ``verdict``
+        (``{"ok", "words"}``, :func:`compare.studies.own.judge`).
     """
 
     kind: str
@@ -148,6 +158,7 @@ class StudyResult:
     metric: str = "l1"
     repeats: int = 1
     label: str = ""
+    info: dict = field(default_factory=dict)
 
     def series(self, case: str, method: str) -> list[dict]:
         """The records of one series, coarsest first."""
@@ -228,22 +239,6 @@ def default_dt(case: LatticeCase, method: str) -> float:
     return 2.0 ** math.floor(math.log2(0.5 * bound)) if math.isfinite(bound) else 0.1
 
 
-def _failures():
-    from ..errors import RUN_ERRORS
-
-    return (*RUN_ERRORS, ValueError)
-
-
-def _continuum_runner(case: ContinuumCase, method: str, options: dict):
-    from continuum import solve
-
-    def run(cells):
-        grid = case.grid(cells)
-        field = solve(case.flux, case.profile, grid, [case.time], method=method, **options)
-        return field.strain[-1], field.stats.wall_seconds, field.stats.steps
-    return run
-
-
 def _lattice_runner(case: LatticeCase, method: str):
     from lattice import DOP853, simulate
 
@@ -260,30 +255,23 @@ def _lattice_runner(case: LatticeCase, method: str):
 
 def _series(case, method: str, levels: int, repeats: int, warmup: bool, first, options,
             reference) -> list[dict]:
-    """The records of one method on one case (see the module docstring)."""
-    from continuum.solve import SOLVERS
+    """The records of one lattice integrator on one chain case (see the module
+    docstring; a continuum method's series is :func:`compare.studies.own.model_series`,
+    against its own model)."""
     from lattice import INTEGRATORS
 
     failures = _failures()
-    if isinstance(case, ContinuumCase):
-        runner = _continuum_runner(case, method, options.get(method, {}))
-        kind, declared = "cells", SOLVERS[method].order
-        c0 = first if first is not None else default_cells(case)
-        resolutions = [int(c0) * 2**k for k in range(levels)]
-        h = [(case.x_max - case.x_min) / c for c in resolutions]
-        family = "continuum"
+    runner = _lattice_runner(case, method)
+    declared = INTEGRATORS[method].order
+    family = "lattice"
+    if method == "dop853":  # error against rtol: ideally proportional (slope 1)
+        kind, declared = "rtol", 1.0
+        resolutions = [RTOL0 / RTOL_FACTOR**k for k in range(levels)]
     else:
-        runner = _lattice_runner(case, method)
-        declared = INTEGRATORS[method].order
-        family = "lattice"
-        if method == "dop853":  # error against rtol: ideally proportional (slope 1)
-            kind, declared = "rtol", 1.0
-            resolutions = [RTOL0 / RTOL_FACTOR**k for k in range(levels)]
-        else:
-            kind = "dt"
-            d0 = first if first is not None else default_dt(case, method)
-            resolutions = [float(d0) / 2**k for k in range(levels)]
-        h = list(resolutions)
+        kind = "dt"
+        d0 = first if first is not None else default_dt(case, method)
+        resolutions = [float(d0) / 2**k for k in range(levels)]
+    h = list(resolutions)
     ref, dx = reference
     if warmup:  # compile and fill caches off the record
         try:
@@ -308,6 +296,12 @@ def _series(case, method: str, levels: int, repeats: int, warmup: bool, first, o
                 "status": f"{type(exc).__name__}: {str(exc).splitlines()[0][:160]}"}
         records.append(rec)
     return records
+
+
+def _solver(method: str):
+    from continuum.solve import SOLVERS
+
+    return SOLVERS[method]
 
 
 def _check_options(options) -> dict:
@@ -347,28 +341,37 @@ def _study(kind, cases, *, methods, levels, repeats, warmup, cells, dt, metric, 
         raise ValueError(f"`dt` must be a finite number with 0 < dt, got {dt!r}")
     options = _check_options(options)
     cont, latt = split_methods(methods)
-    records, orders = [], {}
+    records, orders, info = [], {}, {}
     for case in _cases(cases):
         if isinstance(case, ContinuumCase):
             c0 = int(cells) if cells is not None else default_cells(case)
             # each grid has its own exact reference: the exact cell averages on it
-            refs = [solve(case.flux, case.profile, case.grid(c0 * 2**k), [case.time],
-                          method=case.reference).strain[-1] for k in range(levels)]
-            runs = [(m, [_series(case, m, 1, repeats, warmup and k == 0, c0 * 2**k,
-                                 options, (refs[k], None))[0] for k in range(levels)])
-                    for m in cont]
+            refs = ([solve(case.flux, case.profile, case.grid(c0 * 2**k), [case.time],
+                           method=case.reference).strain[-1] for k in range(levels)]
+                    if cont else [])
+            runs = [(m, *model_series(case, m, levels=levels, repeats=repeats,
+                                      warmup=warmup, c0=c0, options=options,
+                                      burgers=refs, metric=metric)) for m in cont]
         else:
             ref = case.reference_strain() if latt else None
-            runs = [(m, _series(case, m, levels, repeats, warmup, dt, options, (ref, None)))
-                    for m in latt]
-        for method, recs in runs:
+            runs = [(m, _series(case, m, levels, repeats, warmup, dt, options, (ref, None)),
+                     {"model": "chain", "reference": case.reference,
+                      "reference_kind": "exact" if case.exact is not None else "dop853",
+                      "stopped": None}) for m in latt]
+        for method, recs, about in runs:
             records += recs
-            floor = REFERENCE_FLOOR if case.reference == "dop853" else EXACT_FLOOR
-            orders.setdefault(case.name, {})[method] = observed_order(
-                [r["h"] for r in recs], [r[metric] for r in recs],
-                declared=recs[0]["declared_order"], floor=floor)
+            exact = about["reference_kind"] == "exact"
+            floor = EXACT_FLOOR if exact else REFERENCE_FLOOR
+            order = observed_order([r["h"] for r in recs], [r[metric] for r in recs],
+                                   declared=recs[0]["declared_order"], floor=floor)
+            orders.setdefault(case.name, {})[method] = order
+            expected = (expectation(case, _solver(method)) if isinstance(case, ContinuumCase)
+                        else {"kind": "declared", "text": f"{order.declared:g} +- "
+                              f"{ORDER_TOLERANCE:g}"})
+            info.setdefault(case.name, {})[method] = about | {
+                "expected": expected, "verdict": judge(order, expected)}
     return StudyResult(kind=kind, records=records, orders=orders, metric=metric,
-                       repeats=repeats, label=_label(cases))
+                       repeats=repeats, label=_label(cases), info=info)
 
 
 _COMMON = """
