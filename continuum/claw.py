@@ -116,7 +116,7 @@ def run_pyclaw(flux: Flux, q0: np.ndarray, x_min: float, x_max: float, times, *,
         Increasing output times ``>= 0``.
     kind : {"classic", "sharpclaw"}
         ``ClawSolver1D`` (order 1 or 2, TVD wave limiters) or ``SharpClawSolver1D``
-        (WENO5 with SSP-RK3).
+        (WENO5 with PyClaw's default ten-stage fourth-order SSP Runge-Kutta, SSP104).
     order : {1, 2}
         Classic solver only.
     limiter : {"none", "minmod", "superbee", "van_leer", "mc"}
@@ -279,16 +279,20 @@ class Clawpack(Solver):
 
 @dataclass(frozen=True, kw_only=True)
 class SharpClaw(Clawpack):
-    """PyClaw's ``SharpClawSolver1D``: WENO5 reconstruction, SSP-RK3, ``cfl <= 0.5``.
+    """PyClaw's ``SharpClawSolver1D``: WENO5 reconstruction, PyClaw's default time
+    stepping (``SSP104``: ten stages, fourth order), ``cfl <= 0.5``.
 
-    ``scheme_order`` and ``limiter`` do not apply.  Observed L1 order on the sech pulse
-    before breaking: about 4.6 (WENO5-JS loses accuracy at smooth extrema, Henrick et
-    al. 2005), see tests/continuum/test_claw.py.
+    ``scheme_order`` and ``limiter`` do not apply.  The declared ``order`` is 4: at a
+    fixed Courant number the time step shrinks with the cell, so the fourth-order time
+    stepping bounds the global order, whatever WENO5's spatial order. Observed L1 order
+    on the sech pulse before breaking: 4.2 to 4.6 (at these resolutions the spatial error
+    still dominates; WENO5-JS also loses accuracy at smooth extrema, Henrick et al. 2005),
+    see tests/continuum/test_claw.py and docs/studies.md.
     """
 
     name: ClassVar[str] = "sharpclaw"
     step_budget: ClassVar[int] = 1_500
-    order: ClassVar[float] = 5
+    order: ClassVar[float] = 4
     kind: ClassVar[str] = "sharpclaw"
 
     cfl: float = 0.45

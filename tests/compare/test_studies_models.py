@@ -182,9 +182,8 @@ def test_the_ladder_stops_where_the_method_is_ill_posed_and_says_why(fig1b_cases
 def test_cli_converge_fig1b_every_method_against_its_own_model(tmp_path):
     """The CLI's default `converge fig1b` (4 levels, every installed method): each
     series meets its expected order, before the shock within 0.3 of its declared order
-    and past it at most first order, except sharpclaw before the shock, which the table
-    flags (4.2 against its declared 5: WENO5-JS loses accuracy at the pulse's smooth
-    extremum); the p-system's distance to the Burgers model is its own column."""
+    (sharpclaw's 4: its SSP104 time stepping bounds it) and past it at most first order;
+    the p-system's distance to the Burgers model is its own column."""
     import json
 
     from compare.cli import main
@@ -194,12 +193,8 @@ def test_cli_converge_fig1b_every_method_against_its_own_model(tmp_path):
     meta = json.loads((out / "study.json").read_text())
     for case, methods in meta["series"].items():
         for m, about in methods.items():
-            print(case, m, about["order"]["fitted"], about["verdict"]["words"])
-            if (case, m) == ("before", "sharpclaw"):
-                assert about["verdict"]["ok"] is False
-                assert 3.5 < about["order"]["fitted"] < 5
-                continue
-            assert about["verdict"]["ok"] is True, (case, m)
+            assert about["verdict"]["ok"] is True, (case, m, about["order"]["fitted"],
+                                                    about["verdict"]["words"])
     after = meta["series"]["after"]
     for m in ("psystem_fv", "psystem_clawpack"):
         assert after[m]["reference_kind"] == "own finest level"
