@@ -201,7 +201,8 @@ def test_writers_produce_tables_csv_and_figures(tmp_path):
     back = read_csv(tmp_path / "w" / "work_precision.csv")
     assert [r["l1"] for r in back] == pytest.approx([r["l1"] for r in res.records], rel=1e-12)
     assert [r["method"] for r in back] == [r["method"] for r in res.records]
-    assert not list((tmp_path / "w").glob(".*"))  # no temporary files left
+    hidden = [p.name for p in (tmp_path / "w").glob(".*")]
+    assert hidden == [".hertzshock.json"]  # the manifest; no temporary file left
 
 
 def test_cli_converge_writes_its_files(tmp_path, capsys):

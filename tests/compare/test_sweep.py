@@ -136,7 +136,8 @@ def test_sweep_writes_records_and_summaries(stored):
                  "report.md", "figures/shock_time_vs_p.png",
                  "figures/shock_time_vs_delta0.png"):
         assert (out / name).stat().st_size > 0, name
-    assert not [p for p in out.rglob(".*")], "temporary files left behind"
+    assert not [p for p in out.rglob(".*") if p.name != ".hertzshock.json"], (
+        "temporary files left behind")
     rows = res.rows
     assert [r["status"] for r in rows] == ["ok"] * 6
     # the paper's prediction for p = 2 (Eq. 5 in lattice time) is independent of eps = 1
@@ -317,7 +318,8 @@ def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
     stored = list(out.glob("records/[!.]*.json"))
     assert 2 <= len(stored) < 140
     assert all(RecordStore(out).read(p.stem)[0] is not None for p in stored)
-    assert not [p for p in out.rglob(".*")], "temporary files left behind"
+    assert not [p for p in out.rglob(".*") if p.name != ".hertzshock.json"], (
+        "temporary files left behind")
 
 
 def test_shipped_example_sweep_loads():
