@@ -26,11 +26,12 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass, field
+from numbers import Real
 from typing import ClassVar
 
 import numpy as np
 
-from ._checks import in_range, positive
+from ._checks import in_range, integer, positive
 from .align import Aligned
 from .dispersive import fit_speed, leading_peaks
 from .registries import resolve
@@ -41,6 +42,8 @@ __all__ = [
     "Shape", "Wavelength",
     "best_shift", "evaluate", "front_positions", "get_score", "oscillation_part",
     "peaks", "records_to_table", "robust_scores",
+    "MEAN_NORMS", "MEAN_WINDOW", "POINTWISE_NORMS", "MeanL1", "MeanL2", "MeanLinf",
+    "local_mean", "smearing_caveats",
 ]
 
 
@@ -236,6 +239,245 @@ class Linf(_Norm):
     @staticmethod
     def _reduce(err, size):
         return err.max(axis=1)
+
+
+# -- the locally averaged (Whitham-mean) comparison ---------------------------------------
+#: Default ``window`` of the averaged norms, in contacts: about three wavelengths of the
+#: trains measured past breaking at p = 1.5 (docs/scores.md, "Averaged scores").
+MEAN_WINDOW = 16
+
+
+def _triangle(w: int) -> np.ndarray:
+    """Weights ``(w - |j|) / w**2``, ``|j| < w``: the box of ``w`` applied twice."""
+    j = np.arange(1 - w, w)
+    return (w - np.abs(j)) / float(w * w)
+
+
+def local_mean(strain, window: int) -> np.ndarray:
+    r"""Centred local mean of each row: the triangular moving average of half-width ``window``.
+
+    .. math::
+
+        \bar y_n = \sum_{|j| < w} \frac{w - |j|}{w^2}\, y_{n+j},
+
+    the centred box of ``w`` contacts applied twice (support ``2w - 1`` contacts). Like
+    the box it returns the exact mean of an oscillation whose period divides ``w``, and
+    of a linear profile; unlike the box, which lets up to 22 % of an oscillation of a
+    shorter wavelength that does not divide ``w`` through, the triangle (the box's gain
+    squared) lets through at most 4.8 % for ``w = 16`` (5.3 % for 8, 4.7 % for large
+    ``w``), which matters for a wave train whose wavelength varies along it. Within ``w - 1`` contacts of a row's end the window shrinks symmetrically
+    (half-width the distance to the end plus one), so it stays centred and the first
+    and last points are their own mean. The mean is NaN within ``w - 1`` contacts of a
+    NaN (a continuum value beyond a method's reach).
+
+    Parameters
+    ----------
+    strain : array_like, shape (n_t, n_c) or (n_c,)
+    window : int
+        ``1 <= window`` and ``2 window - 1 <= n_c`` (``window = 1`` returns the rows).
+
+    Returns
+    -------
+    ndarray, the shape of ``strain``
+    """
+    y = np.asarray(strain, dtype=float)
+    rows = np.atleast_2d(y)
+    nc = rows.shape[1]
+    w = _mean_window(window, nc)
+    bad = np.isnan(rows)
+    filled = np.where(bad, 0.0, rows)
+    out = np.empty_like(filled)
+    kernel = _triangle(w)
+    for i in range(rows.shape[0]):  # rows are few (snapshots); numpy's convolve is C
+        out[i, w - 1:nc - w + 1] = np.convolve(filled[i], kernel, mode="valid")
+    for m in range(min(w - 1, (nc + 1) // 2)):  # the shrinking windows at both ends
+        k = _triangle(m + 1)
+        for col in {m, nc - 1 - m}:
+            out[:, col] = filled[:, col - m:col + m + 1] @ k
+    if bad.any():
+        hit = np.array([np.convolve(b, np.ones(2 * w - 1), mode="same") for b in
+                        bad.astype(float)]) > 0.5
+        out[hit] = np.nan
+    return out.reshape(y.shape)
+
+
+def _mean_window(window: object, nc: int | None = None) -> int:
+    """``window`` as an int >= 1 (and ``2 window - 1 <= nc`` when ``nc`` is given)."""
+    w = integer("window", window, 1, meaning=" (contacts)")
+    if nc is not None and 2 * w - 1 > nc:
+        raise ValueError(f"`window` = {w} needs 2 window - 1 = {2 * w - 1} contacts, the "
+                         f"rows hold {nc}; allowed: 1 <= window <= {(nc + 1) // 2}")
+    return w
+
+
+@dataclass(frozen=True, kw_only=True)
+class _MeanNorm(_Norm):
+    r"""A norm of the locally averaged residual, relative to the amplitude.
+
+    Both strains are averaged by :func:`local_mean` over the same window before the
+    norm, :math:`\bar r = \bar y - \bar Y`: a comparison at scales above the window,
+    where a chain's dispersive wave train counts by its local mean (its Whitham mean)
+    and a continuum jump by the same smoothed step. The region is the pointwise norms'
+    region of either the raw or the averaged strains.
+
+    Parameters
+    ----------
+    region_tol : float
+        As for the pointwise norms (default ``1e-3``).
+    window : int
+        Half-width of the triangular window in contacts, ``1 <= window`` and
+        ``2 window - 1 <=`` the number of contacts (default :data:`MEAN_WINDOW`;
+        ``window = 1`` gives the pointwise norm).
+    """
+
+    window: int = MEAN_WINDOW
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        object.__setattr__(self, "window", _mean_window(self.window))
+
+    def values(self, aligned: Aligned) -> tuple[np.ndarray, dict]:
+        y, Y = (local_mean(a, self.window) for a in (aligned.lattice, aligned.continuum))
+        level = self.region_tol * aligned.amplitude
+        with np.errstate(invalid="ignore"):
+            region = self.region(aligned) | (np.abs(y) > level) | (np.abs(Y) > level)
+        size = region.sum(axis=1)
+        err = np.where(region, np.abs(y - Y), 0.0)
+        value = self._reduce(err, np.maximum(size, 1)) / aligned.amplitude
+        return np.where(size > 0, value, 0.0), {"region_points": size}
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeanL1(_MeanNorm):
+    r"""Mean absolute averaged residual: :math:`\sum_R |\bar r_n| / (A |R|)`."""
+
+    name: ClassVar[str] = "mean_l1"
+    _reduce = staticmethod(L1._reduce)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeanL2(_MeanNorm):
+    r"""Root-mean-square averaged residual: :math:`(\sum_R \bar r_n^2 / |R|)^{1/2} / A`."""
+
+    name: ClassVar[str] = "mean_l2"
+    _reduce = staticmethod(L2._reduce)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeanLinf(_MeanNorm):
+    r"""Largest absolute averaged residual: :math:`\max_R |\bar r_n| / A`."""
+
+    name: ClassVar[str] = "mean_linf"
+    _reduce = staticmethod(Linf._reduce)
+
+
+#: The pointwise norms whose ranking past breaking :func:`smearing_caveats` reads, and
+#: their averaged counterparts (the same order).
+POINTWISE_NORMS = ("l1", "l2", "linf")
+MEAN_NORMS = ("mean_l1", "mean_l2", "mean_linf")
+
+
+def _order_words(cls) -> str:
+    if cls.exact:
+        return "exact"
+    words = {1: "first order", 2: "second order", 3: "third order"}
+    return words.get(cls.order, f"order {cls.order:g}")
+
+
+def _smears(cls) -> bool:
+    """A method that captures a jump by numerical dissipation (not exact, and not a
+    dispersive model, whose oscillations are physics)."""
+    return not cls.exact and cls.model != "long_wave"
+
+
+def _rankings(records, names, t_s: float) -> dict:
+    """``(score, t) -> {method: value}`` for the records of ``names`` past ``t_s``."""
+    out: dict = {}
+    for r in records:
+        v, t = r.get("value"), r.get("t")
+        if (r.get("score") in names and isinstance(t, Real) and t > t_s
+                and isinstance(v, Real) and math.isfinite(v) and r.get("method")):
+            out.setdefault((r["score"], float(t)), {})[r["method"]] = float(v)
+    return {k: v for k, v in out.items() if len(v) > 1}
+
+
+def smearing_caveats(records, t_s) -> list[str]:
+    """The caveat of a scene whose pointwise norms rank a smearing method first past
+    breaking, or ``[]``.
+
+    It is raised when, at a time past the predicted shock time ``t_s``, one of
+    :data:`POINTWISE_NORMS` ranks closest to the lattice a method that smears a jump
+    (a finite-volume or method-of-lines scheme: not exact, not the dispersive long-wave
+    model) ahead of a compared method of higher order or an exact one. The sentence says
+    why (a pointwise norm rewards a jump smeared over the chain's dispersive train) and
+    points at :data:`MEAN_NORMS`, with the method they rank first when the records hold
+    them.
+
+    Parameters
+    ----------
+    records : iterable of dict
+        Score records with ``score``, ``method``, ``t`` and ``value`` (a scene's).
+    t_s : float or None
+        Predicted shock time in lattice time (None or nan: no caveat).
+    """
+    if not (isinstance(t_s, Real) and math.isfinite(t_s)):
+        return []
+    records = list(records)
+    ranked = _rankings(records, POINTWISE_NORMS, t_s)
+    if not ranked:  # no continuum imported for a run without two methods past breaking
+        return []
+    from continuum.solve import SOLVERS
+
+    flagged: dict = {}  # score -> (best, {higher-order methods}, [times])
+    for (score, t), values in sorted(ranked.items()):
+        best = min(values, key=values.get)
+        cls = SOLVERS.get(best)
+        if cls is None or not _smears(cls):
+            continue
+        sharper = {m for m in values if m in SOLVERS and m != best
+                   and (SOLVERS[m].exact or SOLVERS[m].order > cls.order)}
+        entry = flagged.setdefault(score, (best, set(), []))
+        if sharper and entry[0] == best:
+            entry[1].update(sharper)
+            entry[2].append(t)
+    groups: dict = {}  # the scores that say the same thing, stated once
+    for score, (best, sharper, times) in flagged.items():
+        if times:
+            groups.setdefault((best, tuple(sorted(sharper)), tuple(times)), []).append(score)
+    if not groups:
+        return []
+    parts = []
+    for (best, sharper, times), scores in groups.items():
+        ahead = ", ".join(f"{m} ({_order_words(SOLVERS[m])})" for m in sharper)
+        when = ", ".join(f"{t:.4g}" for t in times)
+        parts.append(f"{' and '.join(scores)} rank{'s' if len(scores) == 1 else ''} {best} "
+                     f"({_order_words(SOLVERS[best])}) closest to the lattice, ahead of "
+                     f"{ahead}, at t = {when}")
+    windows = sorted({r["window"] for r in records if r.get("score") in MEAN_NORMS
+                      and isinstance(r.get("window"), int)})
+    width = (f"{' or '.join(map(str, windows))} contacts" if windows
+             else f"{MEAN_WINDOW} contacts by default")
+    text = (f"past the predicted breaking (t > T_s = {t_s:.4g}) " + "; ".join(parts)
+            + ". After breaking the chain carries a dispersive wave train where the "
+            "continuum has a jump: a pointwise norm charges a sharp jump for every "
+            "oscillation about it and a smeared jump less, so it rewards numerical "
+            "diffusion, not accuracy. The averaged scores (mean_l1, mean_l2, mean_linf: "
+            f"both strains averaged over a triangular window of half-width {width}, "
+            "docs/scores.md) compare the chain's local mean with the continuum's weak "
+            "solution")
+    firsts: dict = {}  # method(s) ranked first -> the averaged scores that rank them so
+    for score in MEAN_NORMS:
+        best = {min(v, key=v.get) for (sc, _), v in _rankings(records, (score,), t_s).items()
+                if sc == score}
+        if best:
+            firsts.setdefault(" / ".join(sorted(best)), []).append(score)
+    if firsts:
+        text += "; on them " + "; ".join(f"{best} rank{'s' if ' / ' not in best else ''} "
+                                         f"first ({', '.join(scores)})"
+                                         for best, scores in firsts.items())
+    else:
+        text += "; list them in [outputs] scores to see them"
+    return [text]
 
 
 # -- peaks and fronts --------------------------------------------------------------------
@@ -671,7 +913,7 @@ class LeadSpeed(_Leading):
 SCORES: dict[str, type[Score]] = {
     cls.name: cls for cls in (L1, L2, Linf, PeakAmplitude, PeakPosition, FrontPosition,
                               Shape, Onset, OscillationEnergy, LeadAmplitude, LeadSpeed,
-                              Wavelength)
+                              Wavelength, MeanL1, MeanL2, MeanLinf)
 }
 
 
