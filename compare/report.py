@@ -168,6 +168,23 @@ def _sensitivity_table(records: list) -> Table:
                        for row, cells in grid.items()))
 
 
+def _mean_note(records: list) -> list:
+    """What the averaged scores are, when the records hold any (``[Text]`` or ``[]``)."""
+    from .scores import MEAN_NORMS
+
+    windows = sorted({r["window"] for r in records if r.get("score") in MEAN_NORMS
+                      and r.get("window") is not None})
+    if not windows:
+        return []
+    return [Text(f"{', '.join(MEAN_NORMS)}: the l1, l2 and linf norms of the locally "
+                 "averaged residual, both strains averaged over a triangular window of "
+                 f"half-width {' or '.join(map(str, windows))} contacts (the chain's local, "
+                 "Whitham, mean against the continuum at scales above the window; "
+                 "docs/scores.md). Past breaking they are the comparison to read: the "
+                 "pointwise norms reward a method that smears the jump over the chain's "
+                 "dispersive wave train.")]
+
+
 def _scores_blocks(records: list, image: Image | None) -> list:
     """The latest record of each score and method, the values over time, the figure."""
     if not records:
@@ -180,7 +197,8 @@ def _scores_blocks(records: list, image: Image | None) -> list:
     phases = max((r.get("phases", 1) for r in records), default=1)
     head = (f"value: median [min, max] over {phases} sub-bead phases" if phases > 1
             else "value (one phase: it depends on the sub-bead phase of the pulse)")
-    blocks = [Heading("Scores"), Text(head), Heading("At the latest time", 3),
+    blocks = [Heading("Scores"), Text(head), *_mean_note(records),
+              Heading("At the latest time", 3),
               Table(("score", "method", "t", "value", "parameters"),
                     tuple((*key, _fmt(r.get("t")), _value(r),
                            _params({k: v for k, v in r.items() if k not in base}))

@@ -42,7 +42,9 @@ class SceneResult:
         Python and dependency versions.
     caveats : list of str
         Physics the continuum does not model, phase dependence (the plan's caveats),
-        stated in the report's first lines and in ``scores.json``.
+        and a smearing method ranked first by a pointwise norm past breaking
+        (:func:`compare.scores.smearing_caveats`), stated in the report's first lines
+        and in ``scores.json``.
     """
 
     scene: Any

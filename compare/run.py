@@ -265,10 +265,15 @@ def execute(pl: Plan, timings: dict | None = None) -> SceneResult:
     if pl.scores and runs[0] is not None:  # the onset on the space-time record
         records += _onset_on_record(pl, runs[0], timings)
     timings["total"] = timings.get("plan", 0.0) + _time.perf_counter() - start
+    from .scores import smearing_caveats
+
+    # the plan's caveats, the lattice run's energy, and the one read off the scores: a
+    # smearing method ranked first by a pointwise norm past breaking (docs/scores.md)
+    caveats = (list(pl.caveats) + energy_caveats(runs, ENERGY_TOLERANCE)
+               + smearing_caveats(records, pl.t_s))
     return SceneResult(scene=pl.scene, plan=pl, lattice=runs[0], continuum=fields[0],
                        aligned=aligned, shock=shock, scores=records, timings=timings,
-                       versions=versions(),
-                       caveats=list(pl.caveats) + energy_caveats(runs, ENERGY_TOLERANCE))
+                       versions=versions(), caveats=caveats)
 
 
 def run(scene: Scene | str) -> SceneResult:
