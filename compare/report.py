@@ -217,7 +217,7 @@ def _scores_blocks(records: list, image: Image | None) -> list:
 
 
 #: Scores relative to the amplitude: their onset tolerance reads as a percentage.
-RELATIVE = ("l1", "l2", "linf")
+RELATIVE = ("l1", "l2", "linf", "mean_l1", "mean_l2", "mean_linf")
 
 
 def onset_sentences(records: Sequence[dict], predicted: float | None) -> list[str]:

@@ -242,8 +242,9 @@ class Linf(_Norm):
 
 
 # -- the locally averaged (Whitham-mean) comparison ---------------------------------------
-#: Default ``window`` of the averaged norms, in contacts: about three wavelengths of the
-#: trains measured past breaking at p = 1.5 (docs/scores.md, "Averaged scores").
+#: Default ``window`` of the averaged norms, in contacts: at least one wavelength of the
+#: trains seen past breaking at p = 1.5 (6 to 11 contacts; docs/scores.md, "Averaged
+#: scores").
 MEAN_WINDOW = 16
 
 
@@ -265,9 +266,10 @@ def local_mean(strain, window: int) -> np.ndarray:
     of a linear profile; unlike the box, which lets up to 22 % of an oscillation of a
     shorter wavelength that does not divide ``w`` through, the triangle (the box's gain
     squared) lets through at most 4.8 % for ``w = 16`` (5.3 % for 8, 4.7 % for large
-    ``w``), which matters for a wave train whose wavelength varies along it. Within ``w - 1`` contacts of a row's end the window shrinks symmetrically
-    (half-width the distance to the end plus one), so it stays centred and the first
-    and last points are their own mean. The mean is NaN within ``w - 1`` contacts of a
+    ``w``), which matters for a wave train whose wavelength varies along it. Within
+    ``w - 1`` contacts of a row's end the window shrinks symmetrically (half-width the
+    distance to the end plus one), so it stays centred and the first and last points
+    are their own mean. The mean is NaN within ``w - 1`` contacts of a
     NaN (a continuum value beyond a method's reach).
 
     Parameters
