@@ -224,8 +224,9 @@ def test_averaged_discrepancy_converges_to_a_nonzero_limit_as_the_pulse_widens()
     in the pulse's units (w = 1.2 / b contacts): the median mean_l1 over four phases falls
     0.00717, 0.00157, 0.00090 and its differences contract (ratio 0.12); their Aitken
     limit, 0.00081, is most of the last value: the discrepancy tends to a limit that is
-    not zero (measured further: 0.00086 at b = 0.01875, 0.00087 at 0.009375, one phase).
-    The chain's Whitham mean is not the entropy shock (docs/scores.md)."""
+    not zero (measured further: 0.00086 at b = 0.01875, four phases; 0.00087 at
+    b = 0.009375, one phase): the chain's Whitham mean is not the entropy shock
+    (docs/scores.md)."""
     values = []
     for b, w in ((0.15, 8), (0.075, 16), (0.0375, 32)):
         _, at = past(b, ["mean_l1"], params=f"{{ mean_l1 = {{ window = {w} }} }}")
