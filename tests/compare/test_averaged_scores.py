@@ -198,13 +198,18 @@ def past(b, scores, more="", params="{}"):
     return res, {(r["score"], r["method"]): r for r in res.scores if r["t"] == last}
 
 
-def test_averaged_scores_rank_lax_oleinik_first_past_breaking(tmp_path):
-    # measured (docs/scores.md): linf 0.583 [0.516, 0.641] lax_oleinik, 0.482 [0.472,
-    # 0.489] godunov; mean_l1 0.00157 [0.00118, 0.00209] against 0.00404 [0.00404, 0.00404]
-    res, at = past(0.075, ["linf", "l1", *MEAN_NORMS], more="[solvers.godunov]")
+@pytest.mark.parametrize("sample", ["centers", "averages"])
+def test_averaged_scores_rank_lax_oleinik_first_past_breaking(sample, tmp_path):
+    # measured (docs/scores.md), lax_oleinik sampled at the contacts (the default) / as
+    # cell averages, against godunov: linf 0.583 / 0.523 against 0.482, l1 0.0204 /
+    # 0.0198 against 0.0189; mean_l1 0.00157 / 0.00106 against 0.00404
+    res, at = past(0.075, ["linf", "l1", *MEAN_NORMS],
+                   more=f'sample = "{sample}"\n[solvers.godunov]')
     lo, fv = "lax_oleinik", "godunov"
-    for score in ("linf", "l1"):  # pointwise: the smearing scheme first, at every phase
-        assert at[(score, fv)]["max"] < at[(score, lo)]["min"], score
+    for score in ("linf", "l1"):  # pointwise: the smearing scheme first
+        assert at[(score, fv)]["value"] < at[(score, lo)]["value"], score
+        if sample == "centers":  # and at every phase
+            assert at[(score, fv)]["max"] < at[(score, lo)]["min"], score
     for score in MEAN_NORMS:  # averaged: the exact weak solution first, at every phase
         assert at[(score, lo)]["max"] < at[(score, fv)]["min"], score
     assert at[("mean_l1", lo)]["value"] < 0.5 * at[("mean_l1", fv)]["value"]
@@ -212,11 +217,12 @@ def test_averaged_scores_rank_lax_oleinik_first_past_breaking(tmp_path):
     assert "l1 and linf rank godunov (first order) closest to the lattice, ahead of " \
            "lax_oleinik (exact)" in caveat
     assert caveat.endswith("on them lax_oleinik ranks first (mean_l1, mean_l2, mean_linf)")
-    res.write(tmp_path / "out")
-    report = (tmp_path / "out" / "report.md").read_text()
-    assert "Caveat: past the predicted breaking" in report
-    assert "mean_l1, mean_l2, mean_linf: the l1, l2 and linf norms of the locally averaged " \
-           "residual" in report
+    if sample == "centers":  # the report states both (one write is enough)
+        res.write(tmp_path / "out")
+        report = (tmp_path / "out" / "report.md").read_text()
+        assert "Caveat: past the predicted breaking" in report
+        assert "mean_l1, mean_l2, mean_linf: the l1, l2 and linf norms of the locally " \
+               "averaged residual" in report
 
 
 def test_averaged_discrepancy_converges_to_a_nonzero_limit_as_the_pulse_widens():
