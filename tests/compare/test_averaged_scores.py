@@ -107,8 +107,8 @@ def test_window_one_is_the_pointwise_norm():
 
 
 def test_mean_score_forgives_a_zero_mean_train_the_pointwise_one_does_not():
-    # a train of period 8 over 80 contacts (10 periods) on the pulse: pointwise linf is its
-    # amplitude 0.2 A; averaged over 16 only its two ends remain, below a third of it
+    # a train of period 8 over 79 contacts (about 10 periods) on the pulse: pointwise linf is
+    # its amplitude 0.2 A; averaged over 16 only its two ends remain, below a third of it
     al = pulse_pair()
     point, mean = (get_score(s)(al)[0] for s in ("linf", "mean_linf"))
     assert point.value == pytest.approx(0.2, rel=1e-3)
