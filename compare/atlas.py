@@ -20,6 +20,14 @@ wavelengths and for its lead to cross ``MIN_TRAVEL`` sites (a fan: to span
 ``FAN_BEADS`` beads), capped so that the point's bead-steps (sites times the steps of
 the integrator ``simulate`` picks) stay within its budget; the weakest jumps (long,
 slowly forming trains on long chains) are the capped ones and dominate the cost.
+
+The lead amplitude and the trailing wavenumber are still growing (shrinking) at the last
+time: each row carries the asymptote fitted over the edge speeds' windows
+(:func:`compare.edges.fit_asymptote`) as ``measured``, with its standard error, and the
+value at the last time as ``last`` (``rel_error_last`` its error), so that the gap of a
+theory splits into the part the finite run time makes and the theory's own
+(:func:`gap_rows`).  The bead on the step starts at ``step_bead`` times the part behind's
+velocity (:class:`AtlasPoint`; default 1, as :meth:`lattice.State.riemann` sets it).
 """
 
 from __future__ import annotations
@@ -30,7 +38,7 @@ import json
 import math
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -38,10 +46,11 @@ from . import figures
 from ._io import plain, write_folder
 from .edges import measure_dsw, measure_fan, measure_front
 
-__all__ = ["CONTINUUM", "FULL", "QUICK", "AtlasPlan", "AtlasPoint", "atlas", "compact_tables",
-           "continuum_lines", "continuum_points", "continuum_rows", "run_continuum_point",
-           "measure_rows", "run_point", "scene_edges", "summary_rows", "with_lattice",
-           "write_atlas"]
+__all__ = ["CONTINUUM", "FULL", "QUICK", "STEP_STARTS", "AtlasPlan", "AtlasPoint", "atlas",
+           "compact_tables", "continuum_lines", "continuum_points", "continuum_rows",
+           "gap_lines", "gap_rows", "measure_rows", "point_setup", "run_continuum_point",
+           "run_point", "scene_edges", "step_start_lines", "step_start_rows",
+           "summary_rows", "with_lattice", "write_atlas"]
 
 #: Wavelengths the train should span at the last time, before the budget caps it.
 OSCILLATIONS = 30
@@ -60,6 +69,14 @@ UNRELIABLE = 0.05
 QUANTITIES = {"leading": "leading", "trailing": "trailing",
               "lead_amplitude": "lead_amplitude",
               "trailing_wavenumber": "trailing_wavenumber"}
+#: The quantities given as a fitted asymptote (``measured``) and a last-time value
+#: (``last``); the speeds are slopes, without a last value.
+ASYMPTOTIC = ("lead_amplitude", "trailing_wavenumber")
+#: The starts of the bead on the step compared (:func:`step_start_rows`): its velocity
+#: as a fraction of the part behind's, ``V``, ``V/2`` and ``0``.
+STEP_STARTS = (1.0, 0.5, 0.0)
+#: The theories whose gap to the lattice :func:`gap_rows` splits into run time and theory.
+GAP_METHODS = ("kdv", "toda")
 
 
 #: The continuum methods whose numerical solutions the atlas measures like the chain's:
@@ -117,6 +134,9 @@ class AtlasPoint:
     ratio: float
     wave: str
     budget: float = FULL.budget
+    #: Velocity of the bead on the step (between the last contact behind and the first
+    #: ahead, ``at - 1``) as a fraction of the part behind's ``V``, ``0 <= step_bead <= 1``.
+    step_bead: float = 1.0
 
     def data(self):
         """The :class:`continuum.whitham.RiemannData` of this point."""
@@ -168,18 +188,39 @@ def _layout(point: AtlasPoint, data, preds) -> tuple[float, int, int]:
     return duration, at, sites
 
 
-def run_point(point: AtlasPoint) -> list[dict]:
-    """Run one point on the chain and tabulate it: one row per prediction and quantity,
-    ``{"p", "ratio", "wave", "method", "quantity", "measured", "stderr", "spread",
-    "predicted", "rel_error", "valid"}``, plus a ``"cost"`` row."""
+def point_setup(point: AtlasPoint):
+    """The run of ``point``: ``(data, preds, duration, at, chain, state)``, the Riemann
+    data, every prediction, the duration, the first contact ahead, the chain and its
+    initial state (:meth:`lattice.State.riemann`, the bead on the step at
+    ``point.step_bead`` times the part behind's velocity)."""
     from continuum.whitham import predict_all
-    from lattice import Chain, Hertz, State, simulate
+    from lattice import Chain, Hertz, State
 
+    from ._checks import in_range
+
+    step_bead = in_range("step_bead", point.step_bead, 0.0, 1.0, hi_open=False,
+                         meaning=" (a fraction of the part behind's velocity)")
     data = point.data()
     preds = predict_all(data)
     duration, at, sites = _layout(point, data, preds)
     chain = Chain(law=Hertz(p=data.p, delta0=data.delta0), sites=sites, boundary="fixed")
     state = State.riemann(chain, data.left, data.right, at=at)
+    if step_bead != 1.0:
+        v = state.v.copy()
+        v[at - 1] *= step_bead
+        state = replace(state, v=v)
+    return data, preds, duration, at, chain, state
+
+
+def run_point(point: AtlasPoint) -> list[dict]:
+    """Run one point on the chain and tabulate it: one row per prediction and quantity,
+    ``{"p", "ratio", "wave", "method", "quantity", "measured", "stderr", "spread",
+    "last", "predicted", "rel_error", "rel_error_last", "valid", "reliable"}``, plus a
+    ``"cost"`` row."""
+    from lattice import simulate
+
+    data, preds, duration, at, chain, state = point_setup(point)
+    sites = chain.sites
     clock = time.perf_counter()
     run = simulate(chain, state, np.linspace(0.0, duration, SNAPSHOTS))
     wall = time.perf_counter() - clock
@@ -192,39 +233,43 @@ def run_point(point: AtlasPoint) -> list[dict]:
 
 
 def _dsw_quantities(m) -> dict:
-    """Quantity -> (value, stderr, spread) of a measured DSW
-    (:class:`compare.edges.DSWEdges`)."""
-    return {"leading": (m.leading.value, m.leading.stderr, m.leading.spread),
-            "trailing": (m.trailing.value, m.trailing.stderr, m.trailing.spread),
-            "lead_amplitude": (m.lead_amplitude, math.nan, m.lead_amplitude_spread),
-            "trailing_wavenumber": (m.trailing_wavenumber, math.nan, math.nan)}
+    """Quantity -> (value, stderr, spread, last) of a measured DSW
+    (:class:`compare.edges.DSWEdges`): the speeds' fitted slopes (no last value), the
+    lead amplitude's and trailing wavenumber's fitted asymptotes and last values."""
+    amp, k = m.lead_amplitude_fit, m.trailing_wavenumber_fit
+    return {"leading": (m.leading.value, m.leading.stderr, m.leading.spread, math.nan),
+            "trailing": (m.trailing.value, m.trailing.stderr, m.trailing.spread, math.nan),
+            "lead_amplitude": (amp.asymptote, amp.stderr, amp.spread, amp.last),
+            "trailing_wavenumber": (k.asymptote, k.stderr, k.spread, k.last)}
 
 
 def measure_rows(data, preds: dict, t, n, strain, origin: float) -> tuple[list[dict], dict]:
     """Measure the wave of the Riemann problem ``data`` in the record ``(t, n, strain)``
     (the step at ``origin``) and set it beside every prediction of ``preds``: rows
-    ``{"method", "quantity", "measured", "stderr", "spread", "predicted", "rel_error",
-    "valid", "reliable"}`` and the extras (plateau, or the fan's last L1 distance)."""
+    ``{"method", "quantity", "measured", "stderr", "spread", "last", "predicted",
+    "rel_error", "rel_error_last", "valid", "reliable"}`` (``last``: the value at the
+    last time of a fitted asymptote, nan for a speed) and the extras (plateau, or the
+    fan's last L1 distance)."""
     if data.wave == "dsw":
         m = measure_dsw(t, n, strain, data.left, data.right)
         measured = _dsw_quantities(m)
         extra = {"plateau": m.plateau, "plateau_expected": data.left}
     else:
         m = measure_fan(t, n, strain, data, origin)
-        measured = {"leading": (m.head.value, m.head.stderr, m.head.spread),
-                    "trailing": (m.tail.value, m.tail.stderr, m.tail.spread)}
+        measured = {"leading": (m.head.value, m.head.stderr, m.head.spread, math.nan),
+                    "trailing": (m.tail.value, m.tail.stderr, m.tail.spread, math.nan)}
         preds = {"fan": _fan_levels(preds["fan"], m)}
         extra = {"l1_last": float(m.l1[-1])}
     scale = max(data.c_left, data.c_right)
     rows = []
-    for q, (value, err, spread) in measured.items():
+    for q, (value, err, spread, last) in measured.items():
         reliable = _reliable(q, value, err, spread, scale)
         for name, pred in preds.items():
             target = getattr(pred, QUANTITIES[q])
-            rel = _rel(value, target)
             rows.append({"method": name, "quantity": q, "measured": value,
-                         "stderr": err, "spread": spread, "predicted": target,
-                         "rel_error": rel, "valid": bool(pred.valid),
+                         "stderr": err, "spread": spread, "last": last,
+                         "predicted": target, "rel_error": _rel(value, target),
+                         "rel_error_last": _rel(last, target), "valid": bool(pred.valid),
                          "reliable": bool(reliable)})
     return rows, extra
 
@@ -325,15 +370,15 @@ def run_continuum_point(point: AtlasPoint, model: str) -> list[dict]:
                                                data.right))
     else:
         f = measure_front(field.t, field.x, field.strain, data.left, data.right)
-        measured = {"leading": (f.value, f.stderr, f.spread)}
+        measured = {"leading": (f.value, f.stderr, f.spread, math.nan)}
     rows = []
     scale = max(data.c_left, data.c_right)
-    for q, (value, err, spread) in measured.items():
+    for q, (value, err, spread, last) in measured.items():
         target = getattr(pred, QUANTITIES[q])
         rel = _rel(value, target)
         rows.append({**base, "quantity": q, "measured": value, "stderr": err,
-                     "spread": spread, "predicted": target, "rel_theory": rel,
-                     "reliable": _reliable(q, value, err, spread, scale)})
+                     "spread": spread, "last": last, "predicted": target,
+                     "rel_theory": rel, "reliable": _reliable(q, value, err, spread, scale)})
     return rows
 
 
@@ -343,11 +388,13 @@ def _run_continuum(job):
 
 def _reliable(quantity: str, value: float, err: float, spread: float, scale: float) -> bool:
     """False for a speed whose fit scatters (standard error plus window spread) by more
-    than :data:`UNRELIABLE` of the sound speed ``scale``: kept in the rows but flagged,
-    and the summary does not count it."""
+    than :data:`UNRELIABLE` of the sound speed ``scale``, or a fitted asymptote (lead
+    amplitude, trailing wavenumber) by more than :data:`UNRELIABLE` of its own value:
+    kept in the rows but flagged, and the summary does not count it."""
     noise = (0.0 if math.isnan(err) else err) + (0.0 if math.isnan(spread) else spread)
-    return math.isfinite(value) and (quantity not in ("leading", "trailing")
-                                     or noise <= UNRELIABLE * scale)
+    if quantity in ASYMPTOTIC:
+        scale = abs(value)
+    return math.isfinite(value) and noise <= UNRELIABLE * scale
 
 
 def _fan_levels(pred, m):
@@ -453,6 +500,87 @@ def summary_rows(rows: list[dict], tolerance: float = TOLERANCE) -> list[dict]:
     return out
 
 
+def gap_rows(rows: list[dict], methods=GAP_METHODS, quantity: str = "lead_amplitude"
+             ) -> list[dict]:
+    """Each theory's gap to the lattice's ``quantity`` split into run time and theory:
+    per point and method, ``{"p", "ratio", "wave", "method", "last", "asymptote",
+    "stderr", "predicted", "gap_last", "gap_asymptote", "run_time"}``, where ``gap_last``
+    is the relative error of the value at the last time, ``gap_asymptote`` that of the
+    fitted asymptote (what remains when the run is extrapolated to ``t = inf``: the
+    theory's own error, within the fit's ``stderr / predicted``) and ``run_time`` =
+    ``gap_last - gap_asymptote``, the part the finite run makes."""
+    out = []
+    for r in rows:
+        if r["quantity"] != quantity or r["method"] not in methods:
+            continue
+        last, asym = r.get("last", math.nan), r["measured"]
+        gl, ga = _rel(last, r["predicted"]), _rel(asym, r["predicted"])
+        out.append({"p": r["p"], "ratio": r["ratio"], "wave": r["wave"],
+                    "method": r["method"], "last": last, "asymptote": asym,
+                    "stderr": r["stderr"], "predicted": r["predicted"], "gap_last": gl,
+                    "gap_asymptote": ga, "run_time": gl - ga, "valid": r["valid"]})
+    return sorted(out, key=lambda g: (g["p"], g["wave"], g["method"], g["ratio"]))
+
+
+def gap_lines(gaps: list[dict]) -> list[str]:
+    """Markdown lines of :func:`gap_rows`: errors in %, a parenthesised one outside the
+    theory's stated range."""
+    lines = ["| p | wave | D/d0 | method | last | asymptote | ± | predicted | gap of last "
+             "(%) | gap of asymptote (%) | run time (%) |", "|---" * 11 + "|"]
+
+    def pct(x, valid=True):
+        txt = "-" if not math.isfinite(x) else f"{100 * x:+.2f}"
+        return txt if valid or txt == "-" else f"({txt})"
+
+    for g in gaps:
+        lines.append(f"| {g['p']:g} | {g['wave']} | {_fmt(g['ratio'])} | {g['method']} | "
+                     f"{_fmt(g['last'], 5)} | {_fmt(g['asymptote'], 5)} | "
+                     f"{_fmt(g['stderr'], 2)} | {_fmt(g['predicted'], 5)} | "
+                     f"{pct(g['gap_last'], g['valid'])} | "
+                     f"{pct(g['gap_asymptote'], g['valid'])} | {pct(g['run_time'])} |")
+    return lines + [""]
+
+
+def step_start_rows(points, starts=STEP_STARTS) -> list[dict]:
+    """The lead amplitude and trailing wavenumber of each DSW point run with the bead on
+    the step started at each fraction of ``V`` in ``starts``: rows ``{"p", "ratio",
+    "step_bead", "quantity", "last", "asymptote", "stderr", "spread", "lead_speed"}``."""
+    out = []
+    for pt in points:
+        if pt.wave != "dsw":
+            raise ValueError(f"`points` must be dispersive shocks (wave='dsw'), got "
+                             f"wave={pt.wave!r}")
+        for f in starts:
+            rows = run_point(replace(pt, step_bead=f))
+            lead = next(r["measured"] for r in rows if r["quantity"] == "leading")
+            for q in ASYMPTOTIC:
+                r = next(r for r in rows if r["quantity"] == q)
+                out.append({"p": pt.p, "ratio": pt.ratio, "step_bead": f, "quantity": q,
+                            "last": r["last"], "asymptote": r["measured"],
+                            "stderr": r["stderr"], "spread": r["spread"],
+                            "lead_speed": lead})
+    return out
+
+
+def step_start_lines(rows: list[dict]) -> list[str]:
+    """Markdown lines of :func:`step_start_rows`, with each value's deviation from the
+    mean over the starts of the same point (in %)."""
+    lines = ["| p | D/d0 | quantity | bead on the step | last | vs mean (%) | asymptote "
+             "| ± | spread | vs mean (%) |", "|---" * 10 + "|"]
+    for r in rows:
+        same = [x for x in rows if (x["p"], x["ratio"], x["quantity"])
+                == (r["p"], r["ratio"], r["quantity"])]
+        mean_last = float(np.mean([x["last"] for x in same]))
+        mean_asym = float(np.mean([x["asymptote"] for x in same]))
+        start = {1.0: "V", 0.5: "V/2", 0.0: "0"}.get(r["step_bead"], f"{r['step_bead']:g} V")
+        lines.append(f"| {r['p']:g} | {_fmt(r['ratio'])} | {r['quantity']} | {start} | "
+                     f"{_fmt(r['last'], 5)} | {100 * _rel(r['last'], mean_last):+.2f} | "
+                     f"{_fmt(r['asymptote'], 5)} | {_fmt(r['stderr'], 2)} | "
+                     f"{_fmt(r['spread'], 2)} | "
+                     f"{100 * _rel(r['asymptote'], mean_asym):+.2f} |")
+    return lines + [""]
+
+
 def _fmt(x, digits=4) -> str:
     if x is None:
         return "-"
@@ -480,10 +608,15 @@ def compact_tables(rows: list[dict], exponents) -> list[str]:
                                   if r["method"] == m)]
                 if not methods:
                     continue
+                asym = q in ASYMPTOTIC
+                head = ("| D/d0 | lattice (t -> inf) | ± | spread | last | " if asym
+                        else "| D/d0 | lattice | ± | spread | ")
                 lines += [f"p = {p:g}, {wave}, {q.replace('_', ' ')}: lattice value and "
-                          "each method's error (%; `?`: unreliable fit)", "",
-                          "| D/d0 | lattice | ± | spread | " + " | ".join(methods) + " |",
-                          "|---" * (4 + len(methods)) + "|"]
+                          "each method's error (%; `?`: unreliable fit"
+                          + ("; the lattice's value fitted to t -> inf, `last` at the last "
+                             "time" if asym else "") + ")", "",
+                          head + " | ".join(methods) + " |",
+                          "|---" * (4 + asym + len(methods)) + "|"]
                 for ratio in sorted({r["ratio"] for r in sel}):
                     by = {r["method"]: r for r in sel if r["ratio"] == ratio}
                     first = next(iter(by.values()))
@@ -496,9 +629,10 @@ def compact_tables(rows: list[dict], exponents) -> list[str]:
                         txt = f"{100 * r['rel_error']:+.2f}"
                         cells.append(txt if r["valid"] else f"({txt})")
                     mark = "" if first.get("reliable", True) else " ?"
+                    last = f"{_fmt(first.get('last', math.nan), 5)} | " if asym else ""
                     lines.append(f"| {_fmt(ratio)} | {_fmt(first['measured'], 5)}{mark} | "
                                  f"{_fmt(first['stderr'], 2)} | {_fmt(first['spread'], 2)} | "
-                                 + " | ".join(cells) + " |")
+                                 + last + " | ".join(cells) + " |")
                 lines.append("")
     return lines
 
@@ -508,7 +642,9 @@ def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
              "Lattice edges against every prediction; `rel` is measured / predicted - 1; "
              "`±` is the fit's standard error, `spread` the range over the fit windows. "
              "`valid` = no marks a theory used outside its stated range. Strains: the "
-             "step between compressions d0 and d0 + D = 1.", ""]
+             "step between compressions d0 and d0 + D = 1. The lead amplitude and the "
+             "trailing wavenumber are fitted to t -> inf by a + c/t over the edge speeds' "
+             "window (`last`: the value at the last time).", ""]
     lines += ["## Summary tables", "", *compact_tables(rows, plan.exponents),
               "## Every row", ""]
     for p in plan.exponents:
@@ -518,13 +654,15 @@ def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
             if not sel:
                 continue
             lines += [f"## p = {p}, {wave}", "",
-                      "| D/d0 | quantity | lattice | ± | spread | method | predicted | rel "
-                      "| valid |", "|---|---|---|---|---|---|---|---|---|"]
+                      "| D/d0 | quantity | lattice | ± | spread | last | method | predicted "
+                      "| rel | rel of last | valid |", "|---" * 11 + "|"]
             for r in sorted(sel, key=lambda r: (r["ratio"], r["quantity"], r["method"])):
                 lines.append(
                     f"| {_fmt(r['ratio'])} | {r['quantity']} | {_fmt(r['measured'], 5)} | "
-                    f"{_fmt(r['stderr'], 2)} | {_fmt(r['spread'], 2)} | {r['method']} | "
+                    f"{_fmt(r['stderr'], 2)} | {_fmt(r['spread'], 2)} | "
+                    f"{_fmt(r.get('last', math.nan), 5)} | {r['method']} | "
                     f"{_fmt(r['predicted'], 5)} | {_fmt(r['rel_error'], 3)} | "
+                    f"{_fmt(r.get('rel_error_last', math.nan), 3)} | "
                     f"{'yes' if r['valid'] else 'no'} |")
             lines.append("")
     lines += [f"## Where each theory stays within {TOLERANCE:.0%}", "",
@@ -533,6 +671,13 @@ def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
     for s in summary_rows(rows):
         lines.append(f"| {s['p']} | {s['wave']} | {s['method']} | {s['quantity']} | "
                      f"{_fmt(s['within_to_ratio'])} | {_fmt(s['worst_error_there'], 3)} |")
+    gaps = gap_rows(rows)
+    if gaps:
+        lines += ["", "## The lead amplitude's gap to KdV and Toda: run time and theory", "",
+                  "`gap of last`: the value at the last time against the theory; `gap of "
+                  "asymptote`: the fitted t -> inf value against it (the theory's own "
+                  "error, within `±`/predicted); `run time`: their difference, what the "
+                  "finite run contributes.", "", *gap_lines(gaps)]
     cost = [r for r in rows if r["quantity"] == "cost"]
     lines += ["", "## Cost", "", "| p | wave | D/d0 | duration | sites | steps | seconds |",
               "|---|---|---|---|---|---|---|"]
@@ -546,7 +691,7 @@ def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
 
 def _csv(rows: list[dict]) -> str:
     fields = ["p", "wave", "ratio", "quantity", "method", "measured", "stderr", "spread",
-              "predicted", "rel_error", "valid", "reliable"]
+              "last", "predicted", "rel_error", "rel_error_last", "valid", "reliable"]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore")
     w.writeheader()
@@ -574,7 +719,7 @@ def write_atlas(out, quick: bool = True, workers: int = 1, continuum: bool = Fal
     if cont:
         md = md.replace("## Cost\n", "\n".join(continuum_lines(cont)) + "\n## Cost\n", 1)
     record = {"plan": plan.name, "seconds": seconds, "rows": plain(rows),
-              "summary": plain(summary_rows(rows))}
+              "summary": plain(summary_rows(rows)), "gaps": plain(gap_rows(rows))}
     if cont:
         record["continuum"] = plain(cont)
     files = {"atlas.md": md, "atlas.csv": _csv(rows),

@@ -10,7 +10,9 @@ at p > 1 and for the decompressive one at p < 1 alike), at every snapshot:
 
 * the *leading edge* is the foremost oscillation maximum above ``level |left - right|``
   (:func:`compare.dispersive.leading_peaks`, parabola-refined); the *lead amplitude* is
-  its excursion from ``right``;
+  its excursion from ``right``, the vertex of the Gaussian through the three samples at
+  the peak (:func:`soliton_peak`: the parabola's vertex depends on where a narrow
+  soliton sits between samples, by 4 % at a width of 1.5 sites; the Gaussian's by 1.4 %);
 * the *trailing edge* is where the oscillation envelope vanishes: the half peak-to-trough
   heights ``a_j`` of the oscillations, taken from the lead backwards while
   ``a_j >= band[0] |left - right|``; the line through those with
@@ -18,7 +20,7 @@ at p > 1 and for the decompressive one at p < 1 alike), at every snapshot:
   ``a = 0`` (the envelope is nearly linear in ``n / t`` there, so a plain threshold would
   bias the edge by the threshold over the envelope's slope, while small waves left
   behind by the start stay below ``band[0]``); the *trailing wavenumber* is ``2 pi``
-  over the mean distance between those maxima;
+  over the mean distance between those maxima (each parabola-refined);
 * the *plateau* is the median strain between the wall and two wavelengths behind the
   trailing edge.
 
@@ -26,6 +28,11 @@ Each speed is the slope of a least-squares line through the positions at the tim
 a window ``[f T, T]`` (``T`` the last time): the value is the fit over the first of
 ``windows``, ``stderr`` its standard error and ``spread`` the range of the slopes over
 all ``windows`` (a drift as the train forms shows as spread).
+
+The lead amplitude and the trailing wavenumber tend to constants as the train forms;
+each is fitted over the same windows by ``a + c t^(-q)`` (:func:`fit_asymptote`,
+``q = ASYMPTOTE_EXPONENT = 1``): the asymptote ``a``, its standard error, the spread
+of ``a`` over the windows, and the value at the last time.
 
 **Fan** (:func:`measure_fan`).  In ``z = (y - left) / (right - left)``, the head is the
 foremost crossing of ``1 - threshold`` and the tail the rearmost crossing of
@@ -42,11 +49,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import in_range, real
+from ._checks import in_range, positive, real
 from .dispersive import leading_peaks
 
-__all__ = ["DSWEdges", "EdgeFit", "FanEdges", "fit_edge", "measure_dsw", "measure_fan",
-           "measure_front", "trailing_edge"]
+__all__ = ["ASYMPTOTE_EXPONENT", "AsymptoteFit", "DSWEdges", "EdgeFit", "FanEdges",
+           "fit_asymptote", "fit_edge", "measure_dsw", "measure_fan", "measure_front",
+           "soliton_peak", "trailing_edge"]
 
 #: Oscillations fitted to extrapolate the envelope to zero at the trailing edge.
 TRAIL_POINTS = 3
@@ -56,6 +64,13 @@ TRAIL_POINTS = 3
 BAND = (0.1, 0.3)
 #: Default fit windows: the fraction of the last time where each fit starts.
 WINDOWS = (0.5, 0.4, 0.6)
+#: The exponent ``q`` of the approach ``a + c t^(-q)`` of the lead amplitude and the
+#: trailing wavenumber to their asymptotes.  Measured on the chain (docs/atlas.md): a
+#: free ``q`` fitted over ``[0.1 T, T]`` of runs two to four times the atlas's length
+#: comes out 0.95-1.0 at ``p = 1.5``, ``D/d0 = 0.3`` and 1, and with ``q = 1`` the
+#: asymptote fitted on ``[T/2, T]`` stays within its standard error as ``T`` doubles,
+#: while ``q = 1/2`` drifts by many standard errors.
+ASYMPTOTE_EXPONENT = 1.0
 
 
 @dataclass(frozen=True)
@@ -87,15 +102,120 @@ def fit_edge(t, position, windows=WINDOWS) -> EdgeFit:
     """The speed of ``position(t)`` over the windows ``[f T, T]``, ``f`` in ``windows``
     (module docstring); nan where fewer than two finite positions fall in a window."""
     t, position = np.asarray(t, float), np.asarray(position, float)
-    windows = tuple(real("windows", f) for f in windows)
-    if not windows or not all(0 <= f < 1 for f in windows):
-        raise ValueError(f"`windows` must be fractions 0 <= f < 1 of the last time, got "
-                         f"{windows!r}")
+    windows = _windows(windows)
     end = float(np.max(t)) if t.size else 0.0
     fits = [_line(t[t >= f * end], position[t >= f * end]) for f in windows]
     slopes = np.array([s for s, _ in fits])
     spread = float(np.ptp(slopes)) if np.all(np.isfinite(slopes)) else math.nan
     return EdgeFit(value=fits[0][0], stderr=fits[0][1], spread=spread)
+
+
+@dataclass(frozen=True)
+class AsymptoteFit:
+    """A quantity tending to a constant as ``t -> inf``, fitted by ``a + c t^(-q)``
+    (:func:`fit_asymptote`).
+
+    Attributes
+    ----------
+    asymptote : float
+        ``a`` over the main window.
+    stderr : float
+        Its standard error (from the residuals' scatter about the fitted curve).
+    spread : float
+        Range (max - min) of ``a`` over every window.
+    last : float
+        The value at the last time with a finite value.
+    exponent : float
+        ``q``.
+    """
+
+    asymptote: float
+    stderr: float
+    spread: float
+    last: float
+    exponent: float
+
+
+def _asymptote(t: np.ndarray, y: np.ndarray, q: float) -> tuple[float, float]:
+    """``(a, stderr(a))`` of the least-squares ``a + c t^(-q)`` through the finite
+    ``y``; nan with fewer than three points or a single time."""
+    use = np.isfinite(y) & (t > 0)
+    t, y = t[use], y[use]
+    if t.size < 3 or np.ptp(t) == 0:
+        return math.nan, math.nan
+    x = t ** (-q)
+    design = np.column_stack([np.ones_like(x), x])
+    coef, *_ = np.linalg.lstsq(design, y, rcond=None)
+    resid = y - design @ coef
+    var = float(resid @ resid) / (t.size - 2)
+    cov = var * np.linalg.inv(design.T @ design)
+    return float(coef[0]), math.sqrt(max(float(cov[0, 0]), 0.0))
+
+
+def fit_asymptote(t, values, windows=WINDOWS, exponent: float = ASYMPTOTE_EXPONENT
+                  ) -> AsymptoteFit:
+    """The limit as ``t -> inf`` of ``values(t)``, fitted by ``a + c t^(-exponent)`` over
+    the windows ``[f T, T]``, ``f`` in ``windows`` (the windows of :func:`fit_edge`).
+
+    The model is linear in ``(a, c)``: a least-squares fit whose standard error of ``a``
+    is ``sqrt(s^2 [(X^T X)^-1]_00)``, ``s^2`` the residual variance on ``N - 2`` degrees
+    of freedom; it grows with the extrapolation from ``[f T, T]`` to ``t = inf`` (about
+    3.4 times the scatter over ``sqrt(N)`` for ``f = 1/2``, ``q = 1``).  nan where fewer
+    than three finite values (at ``t > 0``) fall in the main window.
+
+    Parameters
+    ----------
+    t, values : array_like, shape (n_t,)
+    windows : sequence of float
+        Fractions ``0 <= f < 1`` of the last time.
+    exponent : float
+        ``q > 0``.
+    """
+    t, values = np.asarray(t, float), np.asarray(values, float)
+    if t.shape != values.shape or t.ndim != 1:
+        raise ValueError(f"`values` has shape {values.shape}; expected that of `t`, "
+                         f"{t.shape}, one-dimensional")
+    q = positive("exponent", exponent)
+    windows = _windows(windows)
+    end = float(np.max(t)) if t.size else 0.0
+    fits = [_asymptote(t[t >= f * end], values[t >= f * end], q) for f in windows]
+    values_a = np.array([a for a, _ in fits])
+    spread = float(np.ptp(values_a)) if np.all(np.isfinite(values_a)) else math.nan
+    finite = np.flatnonzero(np.isfinite(values))
+    last = float(values[finite[-1]]) if finite.size else math.nan
+    return AsymptoteFit(asymptote=fits[0][0], stderr=fits[0][1], spread=spread, last=last,
+                        exponent=q)
+
+
+def soliton_peak(z: np.ndarray, j: int) -> float:
+    """The peak value of the Gaussian through the samples ``j - 1, j, j + 1`` of ``z``
+    (``z[j]`` a local maximum above the baseline 0): the vertex of the parabola through
+    ``ln z``, evenly spaced samples.
+
+    A narrow soliton's value at its sample nearest the peak, or a parabola's vertex,
+    depends on where the peak sits between samples; the Gaussian's vertex much less.
+    Over every sub-site position, relative errors: ``sech^2`` of width ``w`` sites
+    (the long-wave soliton) -1.4 % to 0 at ``w = 1.5``, -0.1 % to 0 at ``w = 3`` (the
+    parabola: -4.4 % and -0.4 %); the Toda soliton of peak 1.37 -2.0 % to 0 (parabola
+    -12.6 %); a ``cos^4`` compact wave of half-width 2.5 sites (the sonic vacuum's at
+    ``p = 1.5``) 0 to +4.1 % (parabola -9.5 %).  Falls back to the parabola's vertex
+    where a sample is not above the baseline or ``ln z`` is not concave there."""
+    zm, z0, zp = float(z[j - 1]), float(z[j]), float(z[j + 1])
+    c = zm - 2 * z0 + zp
+    parabola = z0 - (zm - zp) ** 2 / (8 * c) if c < 0 else z0
+    if min(zm, z0, zp) <= 0:
+        return parabola
+    lm, l0, lp = math.log(zm), math.log(z0), math.log(zp)
+    cl = lm - 2 * l0 + lp
+    return math.exp(l0 - (lm - lp) ** 2 / (8 * cl)) if cl < 0 else parabola
+
+
+def _windows(windows) -> tuple[float, ...]:
+    windows = tuple(real("windows", f) for f in windows)
+    if not windows or not all(0 <= f < 1 for f in windows):
+        raise ValueError(f"`windows` must be fractions 0 <= f < 1 of the last time, got "
+                         f"{windows!r}")
+    return windows
 
 
 def _checked(t, n, strain, left, right):
@@ -124,6 +244,16 @@ def _extrema(z: np.ndarray, stop: int) -> tuple[np.ndarray, np.ndarray]:
     return maxima, minima
 
 
+def _refined(z: np.ndarray, n: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Positions of the maxima ``z[j]`` refined by the parabola through their three
+    samples (on evenly spaced ``n``): sub-site positions, so that the spacing of a few
+    maxima is not rounded to whole sites."""
+    c = z[j - 1] - 2 * z[j] + z[j + 1]
+    shift = np.where(c < 0, 0.5 * (z[j - 1] - z[j + 1]) / np.where(c < 0, c, -1.0), 0.0)
+    step = n[np.minimum(j + 1, n.size - 1)] - n[j]
+    return n[j] + shift * step
+
+
 def trailing_edge(z: np.ndarray, n: np.ndarray, lead_index: int, band: tuple[float, float]
                   ) -> tuple[float, float, float]:
     """One snapshot's trailing edge (module docstring): ``(position, wavenumber,
@@ -149,7 +279,7 @@ def trailing_edge(z: np.ndarray, n: np.ndarray, lead_index: int, band: tuple[flo
     x = 0.5 * (n[maxima[sel]] + n[troughs[sel]])
     slope, icpt = np.polyfit(x, amp[sel], 1)
     pos = min(-icpt / slope, float(x[0])) if slope > 0 else float(x[0])
-    gap = float(np.mean(np.diff(n[maxima[sel]])))
+    gap = float(np.mean(np.diff(_refined(z, n, maxima[sel]))))
     k = 2 * math.pi / gap if gap > 0 else math.nan
     return float(pos), k, float(pos - 2 * gap)
 
@@ -170,10 +300,13 @@ class DSWEdges:
         Median over the main window (radians per unit of ``n``).
     plateau : float
         Median strain behind the train at the last time.
-    t, lead_position, trail_position, lead_excursion : ndarray
+    t, lead_position, trail_position, lead_excursion, trail_wavenumber : ndarray
         The per-snapshot measurements (nan where none).
     window : tuple[float, float]
         The main window ``(t_from, t_to)``.
+    lead_amplitude_fit, trailing_wavenumber_fit : AsymptoteFit
+        The lead excursion (signed) and the trailing wavenumber extrapolated to
+        ``t -> inf`` over the windows (:func:`fit_asymptote`).
     """
 
     leading: EdgeFit
@@ -187,6 +320,9 @@ class DSWEdges:
     trail_position: np.ndarray
     lead_excursion: np.ndarray
     window: tuple[float, float]
+    trail_wavenumber: np.ndarray
+    lead_amplitude_fit: AsymptoteFit
+    trailing_wavenumber_fit: AsymptoteFit
 
 
 def measure_dsw(t, n, strain, left: float, right: float, *, level: float = 0.5,
@@ -219,6 +355,10 @@ def measure_dsw(t, n, strain, left: float, right: float, *, level: float = 0.5,
     sign, jump = math.copysign(1.0, left - right), abs(left - right)
     z = sign * (strain - right)
     pos, amp, _ = leading_peaks(z, n, level * jump)
+    for i in np.flatnonzero(np.isfinite(pos)):  # the lead's peak, Gaussian-refined
+        j = min(max(int(np.argmin(np.abs(n - pos[i]))), 1), n.size - 2)
+        if z[i, j] >= max(z[i, j - 1], z[i, j + 1]):  # the sample at the maximum
+            amp[i] = soliton_peak(z[i], j)
     trail = np.full(t.size, np.nan)
     wave = trail.copy()
     plateau_end = trail.copy()
@@ -239,13 +379,16 @@ def measure_dsw(t, n, strain, left: float, right: float, *, level: float = 0.5,
         if behind.any():
             plateau = float(np.median(strain[-1, behind]))
     waves = wave[main & np.isfinite(wave)]
+    excursion = sign * amp
     return DSWEdges(
         leading=fits[0], trailing=fits[1],
         lead_amplitude=sign * float(amp[-1]) if np.isfinite(amp[-1]) else math.nan,
         lead_amplitude_spread=float(np.ptp(amps)) if amps.size else math.nan,
         trailing_wavenumber=float(np.median(waves)) if waves.size else math.nan,
         plateau=plateau, t=t, lead_position=pos, trail_position=trail,
-        lead_excursion=sign * amp, window=(t_from, float(np.max(t))))
+        lead_excursion=excursion, window=(t_from, float(np.max(t))), trail_wavenumber=wave,
+        lead_amplitude_fit=fit_asymptote(t, excursion, windows),
+        trailing_wavenumber_fit=fit_asymptote(t, wave, windows))
 
 
 @dataclass(frozen=True)

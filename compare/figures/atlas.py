@@ -13,7 +13,9 @@ __all__ = ["atlas_figure"]
 def atlas_figure(rows: list[dict], p: float, wave: str) -> Figure:
     """Edge speeds and lead amplitude against D/d0 for one exponent and wave: the
     lattice as black dots, each prediction as a line where it is inside its stated
-    range (the vacuum point at the right)."""
+    range (the vacuum point at the right); the lead amplitude's black dot is its fitted
+    asymptote ``t -> inf`` with its standard error as a bar, the open circle its value
+    at the last time."""
     sel = [r for r in rows if r["p"] == p and r["wave"] == wave and r["quantity"] != "cost"]
     quantities = [q for q in ("leading", "trailing", "lead_amplitude")
                   if any(r["quantity"] == q for r in sel)]
@@ -38,14 +40,23 @@ def atlas_figure(rows: list[dict], p: float, wave: str) -> Figure:
             xs = [x(r["ratio"]) for r in pts]
             ys = [r["predicted"] if r["valid"] else math.nan for r in pts]
             ax.plot(xs, ys, marker=".", lw=1, label=method)
-        pts = sorted({(r["ratio"], r["measured"]) for r in rq})
-        ax.plot([x(r) for r, _ in pts], [m for _, m in pts], "ko", ms=4, label="lattice")
+        pts = sorted({(r["ratio"], r["measured"], r.get("stderr", math.nan),
+                       r.get("last", math.nan)) for r in rq})
+        xs = [x(r) for r, *_ in pts]
+        if q == "lead_amplitude":
+            ax.errorbar(xs, [m for _, m, _, _ in pts],
+                        yerr=[e if math.isfinite(e) else 0.0 for _, _, e, _ in pts],
+                        fmt="ko", ms=4, capsize=2, label="lattice, t -> inf")
+            ax.plot(xs, [last for *_, last in pts], "o", mfc="none", mec="k", ms=5,
+                    label="lattice, last time")
+        else:
+            ax.plot(xs, [m for _, m, _, _ in pts], "ko", ms=4, label="lattice")
         ax.set_xscale("log")
         ax.set_xlabel("D / d0 (rightmost: d0 = 0)")
         ax.set_ylabel({"leading": "leading edge speed (sites per unit time)",
                        "trailing": "trailing edge speed (sites per unit time)",
                        "lead_amplitude": "lead excursion (strain)"}[q])
-        if i == 0:
+        if i == 0 or q == "lead_amplitude":
             ax.legend(fontsize=7)
     fig.suptitle(f"p = {p}, {wave}: lattice (black) and each prediction inside its "
                  "stated range")
