@@ -43,6 +43,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import figures
+from ._checks import in_range
 from ._io import plain, write_folder
 from .edges import measure_dsw, measure_fan, measure_front
 
@@ -163,8 +164,12 @@ def _default_dt(data) -> float:
     return integ.safety * stability_bound(chain, state, integ)
 
 
-def _layout(point: AtlasPoint, data, preds) -> tuple[float, int, int]:
-    """Duration, first contact ahead and sites of ``point``'s run."""
+def _layout(point: AtlasPoint, data, preds, duration: float | None = None
+            ) -> tuple[float, int, int]:
+    """Duration, first contact ahead and sites of ``point``'s run (``duration`` given:
+    that duration, not capped, on a chain long enough for it)."""
+    fixed = None if duration is None else in_range("duration", duration, 0.0, math.inf,
+                                                   lo_open=True)
     used = [e for e in preds.values() if e.valid]
     fast = [data.c_left, data.c_right] + [e.leading for e in used]
     slow = [0.0] + [e.trailing for e in used]
@@ -181,28 +186,30 @@ def _layout(point: AtlasPoint, data, preds) -> tuple[float, int, int]:
         duration = FAN_BEADS / (data.c_right - data.c_left)
     # bead-steps = sites * duration / dt, sites ~ span * duration: cap at the budget
     span = s_max - min(s_min, 0.0) * 1.2
-    cap = math.sqrt(point.budget * _default_dt(data) / span)
-    duration = min(duration, cap)
+    if fixed is None:
+        cap = math.sqrt(point.budget * _default_dt(data) / span)
+        duration = min(duration, cap)
+    else:
+        duration = fixed
     at = int(math.ceil(max(-s_min, 0.0) * 1.2 * duration)) + 60
     sites = at + int(math.ceil(s_max * duration)) + 60
     return duration, at, sites
 
 
-def point_setup(point: AtlasPoint):
+def point_setup(point: AtlasPoint, duration: float | None = None):
     """The run of ``point``: ``(data, preds, duration, at, chain, state)``, the Riemann
-    data, every prediction, the duration, the first contact ahead, the chain and its
-    initial state (:meth:`lattice.State.riemann`, the bead on the step at
+    data, every prediction, the duration (the atlas's, or ``duration`` if given: a
+    longer or shorter run on a chain that fits it), the first contact ahead, the chain
+    and its initial state (:meth:`lattice.State.riemann`, the bead on the step at
     ``point.step_bead`` times the part behind's velocity)."""
     from continuum.whitham import predict_all
     from lattice import Chain, Hertz, State
-
-    from ._checks import in_range
 
     step_bead = in_range("step_bead", point.step_bead, 0.0, 1.0, hi_open=False,
                          meaning=" (a fraction of the part behind's velocity)")
     data = point.data()
     preds = predict_all(data)
-    duration, at, sites = _layout(point, data, preds)
+    duration, at, sites = _layout(point, data, preds, duration)
     chain = Chain(law=Hertz(p=data.p, delta0=data.delta0), sites=sites, boundary="fixed")
     state = State.riemann(chain, data.left, data.right, at=at)
     if step_bead != 1.0:
@@ -212,17 +219,22 @@ def point_setup(point: AtlasPoint):
     return data, preds, duration, at, chain, state
 
 
-def run_point(point: AtlasPoint) -> list[dict]:
+def run_point(point: AtlasPoint, duration: float | None = None,
+              snapshots: int = SNAPSHOTS) -> list[dict]:
     """Run one point on the chain and tabulate it: one row per prediction and quantity,
     ``{"p", "ratio", "wave", "method", "quantity", "measured", "stderr", "spread",
-    "last", "predicted", "rel_error", "rel_error_last", "valid", "reliable"}``, plus a
-    ``"cost"`` row."""
+    "last", "at_last", "predicted", "rel_error", "rel_error_last", "valid", "reliable"}``
+    (:func:`measure_rows`), plus a ``"cost"`` row.  ``duration`` (default the atlas's)
+    and ``snapshots`` (at least 3) change the run: :func:`point_setup`."""
     from lattice import simulate
 
-    data, preds, duration, at, chain, state = point_setup(point)
+    from ._checks import integer
+
+    snapshots = integer("snapshots", snapshots, 3)
+    data, preds, duration, at, chain, state = point_setup(point, duration)
     sites = chain.sites
     clock = time.perf_counter()
-    run = simulate(chain, state, np.linspace(0.0, duration, SNAPSHOTS))
+    run = simulate(chain, state, np.linspace(0.0, duration, snapshots))
     wall = time.perf_counter() - clock
     base = {"p": data.p, "ratio": point.ratio, "wave": data.wave}
     rows, extra = measure_rows(data, preds, run.t, run.n, run.strain, at - 0.5)
@@ -233,22 +245,26 @@ def run_point(point: AtlasPoint) -> list[dict]:
 
 
 def _dsw_quantities(m) -> dict:
-    """Quantity -> (value, stderr, spread, last) of a measured DSW
-    (:class:`compare.edges.DSWEdges`): the speeds' fitted slopes (no last value), the
-    lead amplitude's and trailing wavenumber's fitted asymptotes and last values."""
+    """Quantity -> (value, stderr, spread, last, at_last) of a measured DSW
+    (:class:`compare.edges.DSWEdges`): the speeds' fitted slopes (no last values), the
+    lead amplitude's and trailing wavenumber's fitted asymptotes, values measured at the
+    last time and fitted curves there."""
     amp, k = m.lead_amplitude_fit, m.trailing_wavenumber_fit
-    return {"leading": (m.leading.value, m.leading.stderr, m.leading.spread, math.nan),
-            "trailing": (m.trailing.value, m.trailing.stderr, m.trailing.spread, math.nan),
-            "lead_amplitude": (amp.asymptote, amp.stderr, amp.spread, amp.last),
-            "trailing_wavenumber": (k.asymptote, k.stderr, k.spread, k.last)}
+    none = (math.nan, math.nan)
+    return {"leading": (m.leading.value, m.leading.stderr, m.leading.spread, *none),
+            "trailing": (m.trailing.value, m.trailing.stderr, m.trailing.spread, *none),
+            "lead_amplitude": (amp.asymptote, amp.stderr, amp.spread, amp.last,
+                               amp.at_last),
+            "trailing_wavenumber": (k.asymptote, k.stderr, k.spread, k.last, k.at_last)}
 
 
 def measure_rows(data, preds: dict, t, n, strain, origin: float) -> tuple[list[dict], dict]:
     """Measure the wave of the Riemann problem ``data`` in the record ``(t, n, strain)``
     (the step at ``origin``) and set it beside every prediction of ``preds``: rows
-    ``{"method", "quantity", "measured", "stderr", "spread", "last", "predicted",
-    "rel_error", "rel_error_last", "valid", "reliable"}`` (``last``: the value at the
-    last time of a fitted asymptote, nan for a speed) and the extras (plateau, or the
+    ``{"method", "quantity", "measured", "stderr", "spread", "last", "at_last",
+    "predicted", "rel_error", "rel_error_last", "valid", "reliable"}`` (for a fitted
+    asymptote, ``measured``; ``last`` is the value measured at the last time and
+    ``at_last`` the fitted curve there; nan for a speed) and the extras (plateau, or the
     fan's last L1 distance)."""
     if data.wave == "dsw":
         m = measure_dsw(t, n, strain, data.left, data.right)
@@ -256,18 +272,19 @@ def measure_rows(data, preds: dict, t, n, strain, origin: float) -> tuple[list[d
         extra = {"plateau": m.plateau, "plateau_expected": data.left}
     else:
         m = measure_fan(t, n, strain, data, origin)
-        measured = {"leading": (m.head.value, m.head.stderr, m.head.spread, math.nan),
-                    "trailing": (m.tail.value, m.tail.stderr, m.tail.spread, math.nan)}
+        none = (math.nan, math.nan)
+        measured = {"leading": (m.head.value, m.head.stderr, m.head.spread, *none),
+                    "trailing": (m.tail.value, m.tail.stderr, m.tail.spread, *none)}
         preds = {"fan": _fan_levels(preds["fan"], m)}
         extra = {"l1_last": float(m.l1[-1])}
     scale = max(data.c_left, data.c_right)
     rows = []
-    for q, (value, err, spread, last) in measured.items():
+    for q, (value, err, spread, last, at_last) in measured.items():
         reliable = _reliable(q, value, err, spread, scale)
         for name, pred in preds.items():
             target = getattr(pred, QUANTITIES[q])
             rows.append({"method": name, "quantity": q, "measured": value,
-                         "stderr": err, "spread": spread, "last": last,
+                         "stderr": err, "spread": spread, "last": last, "at_last": at_last,
                          "predicted": target, "rel_error": _rel(value, target),
                          "rel_error_last": _rel(last, target), "valid": bool(pred.valid),
                          "reliable": bool(reliable)})
@@ -370,10 +387,10 @@ def run_continuum_point(point: AtlasPoint, model: str) -> list[dict]:
                                                data.right))
     else:
         f = measure_front(field.t, field.x, field.strain, data.left, data.right)
-        measured = {"leading": (f.value, f.stderr, f.spread, math.nan)}
+        measured = {"leading": (f.value, f.stderr, f.spread, math.nan, math.nan)}
     rows = []
     scale = max(data.c_left, data.c_right)
-    for q, (value, err, spread, last) in measured.items():
+    for q, (value, err, spread, last, _) in measured.items():
         target = getattr(pred, QUANTITIES[q])
         rel = _rel(value, target)
         rows.append({**base, "quantity": q, "measured": value, "stderr": err,
@@ -502,31 +519,39 @@ def summary_rows(rows: list[dict], tolerance: float = TOLERANCE) -> list[dict]:
 
 def gap_rows(rows: list[dict], methods=GAP_METHODS, quantity: str = "lead_amplitude"
              ) -> list[dict]:
-    """Each theory's gap to the lattice's ``quantity`` split into run time and theory:
-    per point and method, ``{"p", "ratio", "wave", "method", "last", "asymptote",
-    "stderr", "predicted", "gap_last", "gap_asymptote", "run_time"}``, where ``gap_last``
-    is the relative error of the value at the last time, ``gap_asymptote`` that of the
-    fitted asymptote (what remains when the run is extrapolated to ``t = inf``: the
-    theory's own error, within the fit's ``stderr / predicted``) and ``run_time`` =
-    ``gap_last - gap_asymptote``, the part the finite run makes."""
+    """Each theory's gap to the lattice's ``quantity`` split into sampling, run time and
+    theory: per point and method, ``{"p", "ratio", "wave", "method", "last", "at_last",
+    "asymptote", "stderr", "spread", "predicted", "gap_last", "gap_at_last",
+    "gap_asymptote", "sampling", "run_time", "valid"}``.
+
+    ``gap_last`` is the relative error of the value measured at the last time (one
+    snapshot), ``gap_at_last`` that of the fitted curve at that time (the sampling error
+    of one snapshot taken out), ``gap_asymptote`` that of the fitted asymptote (what
+    remains when the run is extrapolated to ``t = inf``: the theory's own error, within
+    the fit's ``(stderr + spread) / predicted``); ``sampling = gap_last - gap_at_last``
+    and ``run_time = gap_at_last - gap_asymptote``."""
     out = []
     for r in rows:
         if r["quantity"] != quantity or r["method"] not in methods:
             continue
-        last, asym = r.get("last", math.nan), r["measured"]
-        gl, ga = _rel(last, r["predicted"]), _rel(asym, r["predicted"])
+        pred = r["predicted"]
+        last, at_last, asym = r.get("last", math.nan), r.get("at_last", math.nan), r["measured"]
+        gl, gt, ga = _rel(last, pred), _rel(at_last, pred), _rel(asym, pred)
         out.append({"p": r["p"], "ratio": r["ratio"], "wave": r["wave"],
-                    "method": r["method"], "last": last, "asymptote": asym,
-                    "stderr": r["stderr"], "predicted": r["predicted"], "gap_last": gl,
-                    "gap_asymptote": ga, "run_time": gl - ga, "valid": r["valid"]})
+                    "method": r["method"], "last": last, "at_last": at_last,
+                    "asymptote": asym, "stderr": r["stderr"], "spread": r["spread"],
+                    "predicted": pred, "gap_last": gl, "gap_at_last": gt,
+                    "gap_asymptote": ga, "sampling": gl - gt, "run_time": gt - ga,
+                    "valid": r["valid"]})
     return sorted(out, key=lambda g: (g["p"], g["wave"], g["method"], g["ratio"]))
 
 
 def gap_lines(gaps: list[dict]) -> list[str]:
     """Markdown lines of :func:`gap_rows`: errors in %, a parenthesised one outside the
     theory's stated range."""
-    lines = ["| p | wave | D/d0 | method | last | asymptote | ± | predicted | gap of last "
-             "(%) | gap of asymptote (%) | run time (%) |", "|---" * 11 + "|"]
+    lines = ["| p | wave | D/d0 | method | predicted | last | fitted at last | asymptote | "
+             "± | spread | gap of last (%) | sampling (%) | run time (%) | theory: gap of "
+             "asymptote (%) |", "|---" * 14 + "|"]
 
     def pct(x, valid=True):
         txt = "-" if not math.isfinite(x) else f"{100 * x:+.2f}"
@@ -534,10 +559,11 @@ def gap_lines(gaps: list[dict]) -> list[str]:
 
     for g in gaps:
         lines.append(f"| {g['p']:g} | {g['wave']} | {_fmt(g['ratio'])} | {g['method']} | "
-                     f"{_fmt(g['last'], 5)} | {_fmt(g['asymptote'], 5)} | "
-                     f"{_fmt(g['stderr'], 2)} | {_fmt(g['predicted'], 5)} | "
-                     f"{pct(g['gap_last'], g['valid'])} | "
-                     f"{pct(g['gap_asymptote'], g['valid'])} | {pct(g['run_time'])} |")
+                     f"{_fmt(g['predicted'], 5)} | {_fmt(g['last'], 5)} | "
+                     f"{_fmt(g['at_last'], 5)} | {_fmt(g['asymptote'], 5)} | "
+                     f"{_fmt(g['stderr'], 2)} | {_fmt(g['spread'], 2)} | "
+                     f"{pct(g['gap_last'], g['valid'])} | {pct(g['sampling'])} | "
+                     f"{pct(g['run_time'])} | {pct(g['gap_asymptote'], g['valid'])} |")
     return lines + [""]
 
 
@@ -674,10 +700,13 @@ def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
     gaps = gap_rows(rows)
     if gaps:
         lines += ["", "## The lead amplitude's gap to KdV and Toda: run time and theory", "",
-                  "`gap of last`: the value at the last time against the theory; `gap of "
-                  "asymptote`: the fitted t -> inf value against it (the theory's own "
-                  "error, within `±`/predicted); `run time`: their difference, what the "
-                  "finite run contributes.", "", *gap_lines(gaps)]
+                  "`gap of last`: the value measured at the last time (one snapshot) "
+                  "against the theory; `sampling`: its part from reading the peak off "
+                  "samples at that snapshot (the measured value less the fitted curve "
+                  "there); `run time`: the part the finite run makes (the fitted curve "
+                  "at the last time less the asymptote); what remains, the asymptote's "
+                  "gap, is the theory's own error (within (`±` + `spread`) / predicted)."
+                  "", "", *gap_lines(gaps)]
     cost = [r for r in rows if r["quantity"] == "cost"]
     lines += ["", "## Cost", "", "| p | wave | D/d0 | duration | sites | steps | seconds |",
               "|---|---|---|---|---|---|---|"]
@@ -691,7 +720,8 @@ def _markdown(rows: list[dict], plan: AtlasPlan, seconds: float) -> str:
 
 def _csv(rows: list[dict]) -> str:
     fields = ["p", "wave", "ratio", "quantity", "method", "measured", "stderr", "spread",
-              "last", "predicted", "rel_error", "rel_error_last", "valid", "reliable"]
+              "last", "at_last", "predicted", "rel_error", "rel_error_last", "valid",
+              "reliable"]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore")
     w.writeheader()

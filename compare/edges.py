@@ -32,7 +32,10 @@ all ``windows`` (a drift as the train forms shows as spread).
 The lead amplitude and the trailing wavenumber tend to constants as the train forms;
 each is fitted over the same windows by ``a + c t^(-q)`` (:func:`fit_asymptote`,
 ``q = ASYMPTOTE_EXPONENT = 1``): the asymptote ``a``, its standard error, the spread
-of ``a`` over the windows, and the value at the last time.
+of ``a`` over the windows, the value measured at the last time and the fitted curve
+there.  The lead amplitude's fit also takes out the error of reading a peak off samples,
+an even periodic function of where the peak sits between them (``PHASE_HARMONICS``
+cosines of that phase, zero with the peak on a sample).
 
 **Fan** (:func:`measure_fan`).  In ``z = (y - left) / (right - left)``, the head is the
 foremost crossing of ``1 - threshold`` and the tail the rearmost crossing of
@@ -49,7 +52,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import in_range, positive, real
+from ._checks import in_range, integer, positive, real
 from .dispersive import leading_peaks
 
 __all__ = ["ASYMPTOTE_EXPONENT", "AsymptoteFit", "DSWEdges", "EdgeFit", "FanEdges",
@@ -71,6 +74,8 @@ WINDOWS = (0.5, 0.4, 0.6)
 #: asymptote fitted on ``[T/2, T]`` stays within its standard error as ``T`` doubles,
 #: while ``q = 1/2`` drifts by many standard errors.
 ASYMPTOTE_EXPONENT = 1.0
+#: Harmonics of the lead's sampling phase fitted with its amplitude (:func:`fit_asymptote`).
+PHASE_HARMONICS = 2
 
 
 @dataclass(frozen=True)
@@ -124,44 +129,83 @@ class AsymptoteFit:
     spread : float
         Range (max - min) of ``a`` over every window.
     last : float
-        The value at the last time with a finite value.
+        The value measured at the last time with a finite value.
+    at_last : float
+        The fitted curve at that time, ``a + c T^(-q)`` (with a phase: at phase 0, free
+        of the sampling error).
     exponent : float
         ``q``.
+    harmonics : int
+        Harmonics of the sampling phase fitted (0 without a phase).
     """
 
     asymptote: float
     stderr: float
     spread: float
     last: float
+    at_last: float
     exponent: float
+    harmonics: int = 0
 
 
-def _asymptote(t: np.ndarray, y: np.ndarray, q: float) -> tuple[float, float]:
-    """``(a, stderr(a))`` of the least-squares ``a + c t^(-q)`` through the finite
-    ``y``; nan with fewer than three points or a single time."""
+def _design(t: np.ndarray, q: float, phase, harmonics: int) -> np.ndarray:
+    cols = [np.ones_like(t), t ** (-q)]
+    if phase is not None:
+        cols += [np.cos(2 * math.pi * k * phase) - 1 for k in range(1, harmonics + 1)]
+    return np.column_stack(cols)
+
+
+def _asymptote(t: np.ndarray, y: np.ndarray, q: float, phase, harmonics: int
+               ) -> tuple[float, float, float]:
+    """``(a, stderr(a), c)`` of the least-squares ``a + c t^(-q) [+ phase terms]``
+    through the finite ``y``; nan with fewer than two points beyond the parameters.
+    Phase harmonics that the phases seen do not determine (a phase that hardly varies:
+    its cosines are constant, so a constant's share cannot be told from ``a``) are
+    dropped, highest first."""
     use = np.isfinite(y) & (t > 0)
+    if phase is not None:
+        use &= np.isfinite(phase)
+        phase = phase[use]
     t, y = t[use], y[use]
-    if t.size < 3 or np.ptp(t) == 0:
-        return math.nan, math.nan
-    x = t ** (-q)
-    design = np.column_stack([np.ones_like(x), x])
-    coef, *_ = np.linalg.lstsq(design, y, rcond=None)
-    resid = y - design @ coef
-    var = float(resid @ resid) / (t.size - 2)
-    cov = var * np.linalg.inv(design.T @ design)
-    return float(coef[0]), math.sqrt(max(float(cov[0, 0]), 0.0))
+    for h in range(harmonics, -1, -1):
+        design = _design(t, q, phase, h)
+        if t.size < design.shape[1] + 2 or np.ptp(t) == 0:
+            continue
+        scale = np.max(np.abs(design), axis=0)
+        if np.any(scale == 0) or np.linalg.cond(design / scale) > _ILL_CONDITIONED:
+            continue
+        coef, *_ = np.linalg.lstsq(design, y, rcond=None)
+        resid = y - design @ coef
+        var = float(resid @ resid) / (t.size - design.shape[1])
+        cov = var * np.linalg.inv(design.T @ design)
+        return float(coef[0]), math.sqrt(max(float(cov[0, 0]), 0.0)), float(coef[1])
+    return math.nan, math.nan, math.nan
 
 
-def fit_asymptote(t, values, windows=WINDOWS, exponent: float = ASYMPTOTE_EXPONENT
-                  ) -> AsymptoteFit:
+#: Condition number (of the column-scaled design) beyond which a fit's terms are
+#: taken as undetermined.
+_ILL_CONDITIONED = 1e8
+
+
+def fit_asymptote(t, values, windows=WINDOWS, exponent: float = ASYMPTOTE_EXPONENT,
+                  phase=None, harmonics: int = PHASE_HARMONICS) -> AsymptoteFit:
     """The limit as ``t -> inf`` of ``values(t)``, fitted by ``a + c t^(-exponent)`` over
     the windows ``[f T, T]``, ``f`` in ``windows`` (the windows of :func:`fit_edge`).
 
-    The model is linear in ``(a, c)``: a least-squares fit whose standard error of ``a``
-    is ``sqrt(s^2 [(X^T X)^-1]_00)``, ``s^2`` the residual variance on ``N - 2`` degrees
-    of freedom; it grows with the extrapolation from ``[f T, T]`` to ``t = inf`` (about
-    3.4 times the scatter over ``sqrt(N)`` for ``f = 1/2``, ``q = 1``).  nan where fewer
-    than three finite values (at ``t > 0``) fall in the main window.
+    The model is linear in its coefficients: a least-squares fit whose standard error of
+    ``a`` is ``sqrt(s^2 [(X^T X)^-1]_00)``, ``s^2`` the residual variance on ``N - m``
+    degrees of freedom (``m`` coefficients); it grows with the extrapolation from
+    ``[f T, T]`` to ``t = inf`` (about 3.4 times the scatter over ``sqrt(N)`` for
+    ``f = 1/2``, ``q = 1``).
+
+    ``phase`` (per time, in ``[-1/2, 1/2]``): where the measured peak sits between two
+    samples, in sample spacings.  A peak value read off samples is exact at phase 0 (the
+    peak on a sample) and off by an even, periodic function of the phase elsewhere
+    (:func:`soliton_peak`); the terms ``b_k (cos(2 pi k phase) - 1)``,
+    ``k = 1 .. harmonics``, take it out of the fit, so that ``a`` is the value at phase
+    0 and a phase that drifts slowly over the snapshots (an alias of the lead's motion)
+    does not bias it.  nan where fewer than ``m + 2`` finite values (at ``t > 0``) fall
+    in the main window.
 
     Parameters
     ----------
@@ -170,6 +214,9 @@ def fit_asymptote(t, values, windows=WINDOWS, exponent: float = ASYMPTOTE_EXPONE
         Fractions ``0 <= f < 1`` of the last time.
     exponent : float
         ``q > 0``.
+    phase : array_like, shape (n_t,), optional
+    harmonics : int
+        ``>= 1``, used with ``phase``.
     """
     t, values = np.asarray(t, float), np.asarray(values, float)
     if t.shape != values.shape or t.ndim != 1:
@@ -177,14 +224,26 @@ def fit_asymptote(t, values, windows=WINDOWS, exponent: float = ASYMPTOTE_EXPONE
                          f"{t.shape}, one-dimensional")
     q = positive("exponent", exponent)
     windows = _windows(windows)
+    if phase is not None:
+        harmonics = integer("harmonics", harmonics, 1, 8)
+        phase = np.asarray(phase, float)
+        if phase.shape != t.shape:
+            raise ValueError(f"`phase` has shape {phase.shape}; expected that of `t`, "
+                             f"{t.shape}")
+    else:
+        harmonics = 0
     end = float(np.max(t)) if t.size else 0.0
-    fits = [_asymptote(t[t >= f * end], values[t >= f * end], q) for f in windows]
-    values_a = np.array([a for a, _ in fits])
+    fits = [_asymptote(t[t >= f * end], values[t >= f * end], q,
+                       None if phase is None else phase[t >= f * end], harmonics)
+            for f in windows]
+    values_a = np.array([a for a, _, _ in fits])
     spread = float(np.ptp(values_a)) if np.all(np.isfinite(values_a)) else math.nan
-    finite = np.flatnonzero(np.isfinite(values))
+    finite = np.flatnonzero(np.isfinite(values) & (t > 0))
     last = float(values[finite[-1]]) if finite.size else math.nan
-    return AsymptoteFit(asymptote=fits[0][0], stderr=fits[0][1], spread=spread, last=last,
-                        exponent=q)
+    a, err, c = fits[0]
+    at_last = a + c * float(t[finite[-1]]) ** (-q) if finite.size else math.nan
+    return AsymptoteFit(asymptote=a, stderr=err, spread=spread, last=last, at_last=at_last,
+                        exponent=q, harmonics=harmonics)
 
 
 def soliton_peak(z: np.ndarray, j: int) -> float:
@@ -302,11 +361,13 @@ class DSWEdges:
         Median strain behind the train at the last time.
     t, lead_position, trail_position, lead_excursion, trail_wavenumber : ndarray
         The per-snapshot measurements (nan where none).
+    lead_phase : ndarray
+        Where the lead's peak sits between samples, in sample spacings (in [-1/2, 1/2]).
     window : tuple[float, float]
         The main window ``(t_from, t_to)``.
     lead_amplitude_fit, trailing_wavenumber_fit : AsymptoteFit
-        The lead excursion (signed) and the trailing wavenumber extrapolated to
-        ``t -> inf`` over the windows (:func:`fit_asymptote`).
+        The lead excursion (signed; its sampling phase fitted out) and the trailing
+        wavenumber extrapolated to ``t -> inf`` over the windows (:func:`fit_asymptote`).
     """
 
     leading: EdgeFit
@@ -321,6 +382,7 @@ class DSWEdges:
     lead_excursion: np.ndarray
     window: tuple[float, float]
     trail_wavenumber: np.ndarray
+    lead_phase: np.ndarray
     lead_amplitude_fit: AsymptoteFit
     trailing_wavenumber_fit: AsymptoteFit
 
@@ -355,10 +417,12 @@ def measure_dsw(t, n, strain, left: float, right: float, *, level: float = 0.5,
     sign, jump = math.copysign(1.0, left - right), abs(left - right)
     z = sign * (strain - right)
     pos, amp, _ = leading_peaks(z, n, level * jump)
+    phase = np.full(t.size, np.nan)
     for i in np.flatnonzero(np.isfinite(pos)):  # the lead's peak, Gaussian-refined
         j = min(max(int(np.argmin(np.abs(n - pos[i]))), 1), n.size - 2)
         if z[i, j] >= max(z[i, j - 1], z[i, j + 1]):  # the sample at the maximum
             amp[i] = soliton_peak(z[i], j)
+            phase[i] = (pos[i] - n[j]) / (n[j + 1] - n[j])
     trail = np.full(t.size, np.nan)
     wave = trail.copy()
     plateau_end = trail.copy()
@@ -387,7 +451,8 @@ def measure_dsw(t, n, strain, left: float, right: float, *, level: float = 0.5,
         trailing_wavenumber=float(np.median(waves)) if waves.size else math.nan,
         plateau=plateau, t=t, lead_position=pos, trail_position=trail,
         lead_excursion=excursion, window=(t_from, float(np.max(t))), trail_wavenumber=wave,
-        lead_amplitude_fit=fit_asymptote(t, excursion, windows),
+        lead_phase=phase,
+        lead_amplitude_fit=fit_asymptote(t, excursion, windows, phase=phase),
         trailing_wavenumber_fit=fit_asymptote(t, wave, windows))
 
 
