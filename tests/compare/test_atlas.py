@@ -92,6 +92,18 @@ def test_run_point_tabulates_every_prediction_and_the_cost():
     for r in rows:
         if r["quantity"] != "cost" and math.isfinite(r["predicted"]) and r["predicted"]:
             assert r["rel_error"] == pytest.approx(r["measured"] / r["predicted"] - 1)
+    # the lead amplitude and the trailing wavenumber: a fitted asymptote with a finite
+    # standard error, beside the value at the last time and the fitted curve there
+    for q in ("lead_amplitude", "trailing_wavenumber"):
+        (r,) = [r for r in rows if r["quantity"] == q and r["method"] == "fit_chain"]
+        assert all(math.isfinite(r[k]) for k in ("measured", "stderr", "spread", "last",
+                                                 "at_last"))
+        assert 0 < r["stderr"] < 0.05 * abs(r["measured"])
+        assert r["rel_error_last"] == pytest.approx(r["last"] / r["predicted"] - 1)
+    # the lead is still growing at the last time: its asymptote lies above the fitted
+    # curve there by more than the fit's error
+    (amp,) = [r for r in rows if r["quantity"] == "lead_amplitude" and r["method"] == "kdv"]
+    assert amp["measured"] - amp["at_last"] > 3 * amp["stderr"] + amp["spread"]
 
 
 def test_summary_holds_up_to_the_first_failure():
@@ -320,3 +332,77 @@ def test_compact_tables_mark_methods_outside_their_range():
     text = "\n".join(compact_tables(rows, (1.5,)))
     assert "| kdv | toda |" in text and "fan" not in text
     assert "| (+3.12) | -1.00 |" in text
+
+
+def test_the_bead_on_the_step_starts_as_asked_and_the_asymptote_does_not_care():
+    # V, V/2 or 0 on the bead between the last contact behind and the first ahead: only
+    # that bead's velocity changes. The start changes the transient, not the limit: the
+    # fitted lead amplitudes of the starts V and 0 agree within the sum of their fits'
+    # 3 stderr + window spread (measured: 0.94248 and 0.94259, stderr 2e-4)
+    from compare.atlas import point_setup
+
+    point = AtlasPoint(p=1.5, ratio=1.0, wave="dsw", budget=2e7)
+    data, _, _, at, _, full = point_setup(point)
+    _, _, _, at2, _, half = point_setup(AtlasPoint(p=1.5, ratio=1.0, wave="dsw",
+                                                   budget=2e7, step_bead=0.5))
+    assert at2 == at
+    assert half.v[at - 1] == pytest.approx(0.5 * data.velocity, rel=1e-14)
+    np.testing.assert_array_equal(np.delete(half.v, at - 1), np.delete(full.v, at - 1))
+    assert full.v[at - 1] == full.v[0] == half.v[0] and half.v[at] == 0.0
+    with pytest.raises(ValueError, match="`step_bead`"):
+        point_setup(AtlasPoint(p=1.5, ratio=1.0, wave="dsw", step_bead=1.5))
+    from compare.atlas import step_start_rows
+
+    rows = [r for r in step_start_rows([point], starts=(1.0, 0.0))
+            if r["quantity"] == "lead_amplitude"]
+    assert [r["step_bead"] for r in rows] == [1.0, 0.0]
+    a, b = rows
+    bound = 3 * (a["stderr"] + b["stderr"]) + a["spread"] + b["spread"]
+    assert abs(a["asymptote"] - b["asymptote"]) <= bound
+    with pytest.raises(ValueError, match="`points`"):
+        step_start_rows([AtlasPoint(p=1.5, ratio=1.0, wave="fan")])
+
+
+def test_gap_rows_split_the_last_snapshots_gap_into_sampling_run_time_and_theory():
+    from compare.atlas import gap_lines, gap_rows
+
+    base = {"p": 1.5, "ratio": 0.3, "wave": "dsw", "quantity": "lead_amplitude",
+            "stderr": 1e-4, "spread": 2e-4, "valid": True}
+    rows = [{**base, "method": "kdv", "measured": 0.45, "last": 0.44, "at_last": 0.441,
+             "predicted": 0.5},
+            {**base, "method": "fit_chain", "measured": 0.45, "last": 0.44,
+             "at_last": 0.441, "predicted": 0.46}]
+    (g,) = gap_rows(rows)  # only KdV and Toda are split
+    assert g["gap_last"] == pytest.approx(-0.12) and g["gap_asymptote"] == pytest.approx(-0.1)
+    assert g["sampling"] == pytest.approx(-0.002) and g["run_time"] == pytest.approx(-0.018)
+    assert g["sampling"] + g["run_time"] + g["gap_asymptote"] == pytest.approx(g["gap_last"])
+    text = "\n".join(gap_lines([g]))
+    assert "| -12.00 | -0.20 | -1.80 | -10.00 |" in text
+
+
+def test_compact_tables_give_the_last_value_beside_a_fitted_asymptote():
+    from compare.atlas import compact_tables
+
+    rows = [{"p": 1.5, "wave": "dsw", "quantity": "lead_amplitude", "ratio": 1.0,
+             "method": "kdv", "measured": 0.95, "stderr": 1e-4, "spread": 2e-4,
+             "last": 0.925, "rel_error": -0.05, "valid": True}]
+    text = "\n".join(compact_tables(rows, (1.5,)))
+    assert "| D/d0 | lattice (t -> inf) | ± | spread | last | kdv |" in text
+    assert "| 1 | 0.95 | 0.0001 | 0.0002 | 0.925 | -5.00 |" in text
+
+
+def test_atlas_study_prefers_the_exponent_the_chain_shows():
+    # p = 1.5, D/d0 = 1 run twice the atlas's length: with q = 1 the asymptote fitted on
+    # [T/2, T] moves by under 0.1 % as T doubles (measured 0.05 %), with q = 1/2 by more
+    # than 0.5 % (measured 1.2 %): the lead approaches its limit like 1/t
+    from compare.atlas_study import best_exponent, exponent_rows, main
+
+    one, two = exponent_rows(AtlasPoint(p=1.5, ratio=1.0, wave="dsw", budget=2e7), (1, 2))
+    assert two["T"] == pytest.approx(2 * one["T"], rel=1e-9)
+    assert abs(two["q1"] / one["q1"] - 1) < 1e-3
+    assert abs(two["q_half"] / one["q_half"] - 1) > 5e-3
+    t = np.linspace(10.0, 100.0, 30)
+    assert best_exponent(t, 2.0 - 5.0 / t ** 1.5) == pytest.approx(1.5)
+    with pytest.raises(SystemExit) as err:
+        main(["nonsense"])
+    assert err.value.code == 2
