@@ -338,8 +338,9 @@ def _model_theory(method: str) -> tuple[str, str]:
 def run_continuum_point(point: AtlasPoint, model: str) -> list[dict]:
     """Solve the continuum ``model`` (a key of :data:`CONTINUUM`) on ``point``'s Riemann
     data and measure its wave as the chain's: one row per quantity, ``{"p", "ratio",
-    "wave", "model", "quantity", "measured", "stderr", "spread", "theory", "predicted",
-    "rel_theory", "duration", "dx", "cells", "steps", "seconds"}``.
+    "wave", "model", "quantity", "measured", "stderr", "spread", "last", "at_last",
+    "theory", "predicted", "rel_theory", "duration", "dx", "cells", "steps",
+    "seconds"}`` (as :func:`measure_rows`'s).
 
     Same units as the chain (``eps = 1``: ``X`` counts sites), the same step position
     and domain as :func:`run_point`; the grid resolves the predicted trailing wavelength
@@ -390,11 +391,11 @@ def run_continuum_point(point: AtlasPoint, model: str) -> list[dict]:
         measured = {"leading": (f.value, f.stderr, f.spread, math.nan, math.nan)}
     rows = []
     scale = max(data.c_left, data.c_right)
-    for q, (value, err, spread, last, _) in measured.items():
+    for q, (value, err, spread, last, at_last) in measured.items():
         target = getattr(pred, QUANTITIES[q])
         rel = _rel(value, target)
         rows.append({**base, "quantity": q, "measured": value, "stderr": err,
-                     "spread": spread, "last": last, "predicted": target,
+                     "spread": spread, "last": last, "at_last": at_last, "predicted": target,
                      "rel_theory": rel, "reliable": _reliable(q, value, err, spread, scale)})
     return rows
 

@@ -134,7 +134,8 @@ def test_continuum_models_numerical_waves_meet_their_own_theory(monkeypatch):
     # shock, so the fitted slope over the window [T/2, T] is within 2 dx / (T/2). The
     # regularized long-wave model's lead is its solitary wave (speed s(A) from
     # s^2 A^2 / 2 = W(A), exact for that model) still growing to the fitted edge: its
-    # speed lies between s of the smallest amplitude in the window and the edge.
+    # speed lies between s of the smallest amplitude in the window and the edge; its
+    # amplitude at the last time is below the fitted one.
     import compare.atlas as atlas_mod
 
     monkeypatch.setattr(atlas_mod, "CONTINUUM_BUDGET", 3e6)
@@ -147,12 +148,13 @@ def test_continuum_models_numerical_waves_meet_their_own_theory(monkeypatch):
     rows = {r["quantity"]: r for r in atlas_mod.run_continuum_point(point, "longwave")}
     lead, amp = rows["leading"], rows["lead_amplitude"]
     d, p = data.delta0 + data.right, data.p
-    a_min = amp["measured"] - amp["spread"]
+    # the fitted a + c/t at the window's start T/2: a + 2 c/T = 2 at_last - a
+    a_min = 2 * amp["at_last"] - amp["measured"]
     w = ((d + a_min) ** (p + 1) - d ** (p + 1)) / (p + 1) - d ** p * a_min
     slowest = math.sqrt(2 * w) / a_min
     slack = 3 * lead["stderr"]
     assert slowest - slack <= lead["measured"] <= lead["predicted"] + slack + lead["spread"]
-    assert 0 < amp["measured"] <= amp["predicted"] * (1 + 1e-3)
+    assert 0 < amp["last"] <= amp["predicted"] * (1 + 1e-3)
     with pytest.raises(ValueError, match="`model`"):
         atlas_mod.run_continuum_point(point, "kdv")
     with pytest.raises(ValueError, match="finite dispersive-shock"):
