@@ -26,8 +26,9 @@ time: each row carries the asymptote fitted over the edge speeds' windows
 (:func:`compare.edges.fit_asymptote`) as ``measured``, with its standard error, and the
 value at the last time as ``last`` (``rel_error_last`` its error) and the fitted curve
 there as ``at_last``, so that the gap of a theory splits into the sampling of one
-snapshot, the part the finite run time makes and the theory's own (:func:`gap_rows`).  The bead on the step starts at ``step_bead`` times the part behind's
-velocity (:class:`AtlasPoint`; default 1, as :meth:`lattice.State.riemann` sets it).
+snapshot, the part the finite run time makes and the theory's own (:func:`gap_rows`).
+The bead on the step starts at ``step_bead`` times the part behind's velocity
+(:class:`AtlasPoint`; default 1, as :meth:`lattice.State.riemann` sets it).
 """
 
 from __future__ import annotations
