@@ -52,6 +52,9 @@ TOOLS = {
     "auto-rule": Tool(module="benchmarks.auto_rule",
                       summary="auto's integrator choice over the hard matrix grid "
                               "(docs/lattice.md)"),
+    "atlas-study": Tool(module="benchmarks.atlas_study",
+                        summary="the atlas's fitted amplitudes: their approach, the bead "
+                                "on the step, the gaps to KdV and Toda (docs/atlas.md)"),
     "refusals": Tool(module="benchmarks.refusals",
                      summary="every refused input from the command line: exit code, "
                              "message, wall time, peak RSS (docs/robustness.md)"),

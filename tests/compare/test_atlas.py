@@ -397,7 +397,7 @@ def test_atlas_study_prefers_the_exponent_the_chain_shows():
     # p = 1.5, D/d0 = 1 run twice the atlas's length: with q = 1 the asymptote fitted on
     # [T/2, T] moves by under 0.1 % as T doubles (measured 0.05 %), with q = 1/2 by more
     # than 0.5 % (measured 1.2 %): the lead approaches its limit like 1/t
-    from compare.atlas_study import best_exponent, exponent_rows, main
+    from benchmarks.atlas_study import best_exponent, exponent_rows, main
 
     one, two = exponent_rows(AtlasPoint(p=1.5, ratio=1.0, wave="dsw", budget=2e7), (1, 2))
     assert two["T"] == pytest.approx(2 * one["T"], rel=1e-9)

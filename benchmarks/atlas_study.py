@@ -1,7 +1,7 @@
 r"""The atlas's fitted amplitudes examined: the model of their approach, the start of the
 bead on the step, and the gaps to KdV and Toda split into run time and theory.
 
-    python -m compare.atlas_study [exponent] [starts] [gaps]
+    hertzshock bench atlas-study [exponent] [starts] [gaps]
 
 prints, as markdown (all three sections by default):
 
@@ -20,12 +20,11 @@ the gaps), each at the full atlas's budget.
 
 from __future__ import annotations
 
-import argparse
 import math
 
 import numpy as np
 
-from .atlas import (
+from compare.atlas import (
     FULL,
     AtlasPoint,
     gap_lines,
@@ -34,7 +33,7 @@ from .atlas import (
     step_start_lines,
     step_start_rows,
 )
-from .edges import PHASE_HARMONICS, fit_asymptote, measure_dsw
+from compare.edges import PHASE_HARMONICS, fit_asymptote, measure_dsw
 
 __all__ = ["EXPONENT_POINTS", "GAP_POINTS", "START_POINTS", "best_exponent",
            "exponent_lines", "exponent_rows", "main"]
@@ -89,7 +88,7 @@ def exponent_rows(point: AtlasPoint, factors=(1, 2, 4)) -> list[dict]:
     "best_q"}`` (``best_q`` over ``[T_max / 10, T_max]``, on the longest row)."""
     from lattice import simulate
 
-    from .atlas import point_setup
+    from compare.atlas import point_setup
 
     data, _, base, *_ = point_setup(point)
     longest = max(factors)
@@ -129,8 +128,9 @@ def exponent_lines(rows: list[dict]) -> list[str]:
 
 def main(argv=None) -> int:
     """Print the sections asked for (module docstring)."""
-    parser = argparse.ArgumentParser(prog="python -m compare.atlas_study",
-                                     description=__doc__.split("\n\n")[0])
+    from benchmarks import parser as tool_parser
+
+    parser = tool_parser("atlas-study", __doc__.split("\n\n")[0])
     parser.add_argument("sections", nargs="*", metavar="SECTION",
                         help="exponent, starts or gaps (default: all three)")
     sections = parser.parse_args(argv).sections or list(SECTIONS)
@@ -149,6 +149,3 @@ def main(argv=None) -> int:
                          *gap_lines(gap_rows(rows))]))
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())
