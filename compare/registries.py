@@ -10,12 +10,13 @@ lives with the scene (a lookup here would make the two import each other).
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 
 __all__ = ["resolve"]
 
 
-def resolve(family: str, spec, registry: dict, base: type, **params):
+def resolve(family: str, spec, registry: dict, base: type, /, **params):
     """A configured object of ``registry`` from a name, a class or an instance.
 
     Raises
@@ -24,6 +25,9 @@ def resolve(family: str, spec, registry: dict, base: type, **params):
         Unknown name (the message lists the names and suggests the closest).
     TypeError
         Parameters given with an instance, or a parameter the class does not have.
+
+    The four arguments are positional-only: a parameter of the class may share a name
+    with one of them (``onset``'s ``base``) and reaches the class in ``params``.
     """
     if isinstance(spec, base):
         if params:
@@ -38,7 +42,7 @@ def resolve(family: str, spec, registry: dict, base: type, **params):
         near = difflib.get_close_matches(str(spec), list(registry), n=1, cutoff=0.4)
         hint = f"; did you mean {near[0]!r}?" if near else ""
         raise ValueError(f"`{family}` must be one of {tuple(registry)}, got {spec!r}{hint}")
-    allowed = sorted(cls.__dataclass_fields__)
+    allowed = sorted(f.name for f in dataclasses.fields(cls))  # not the ClassVars
     unknown = sorted(set(params) - set(allowed))
     if unknown:
         raise TypeError(f"{family} {cls.name!r} has no parameter(s) {unknown}; allowed: "

@@ -22,7 +22,7 @@ from pathlib import Path
 
 from ._checks import parse_size
 
-__all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec",
+__all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "MAX_PHASES", "SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec",
            "builtin_scenes", "names", "parse_toml", "read_input"]
 
 #: Largest scene or sweep file read, in bytes (the built-in scenes are about 1 KB).
@@ -78,7 +78,10 @@ _SKIP = re.compile(r'"""[\s\S]*?"""|\'\'\'[\s\S]*?\'\'\'|"(?:\\.|[^"\\\n])*"|\'[
 
 def parse_toml(text: str, source: str) -> dict:
     """``tomllib.loads`` with the nesting of arrays and inline tables bounded
-    (:data:`MAX_NESTING`): a :class:`SceneError` naming ``source``, never a RecursionError."""
+    (:data:`MAX_NESTING`): a :class:`SceneError` naming ``source``, never a RecursionError.
+    A UTF-8 byte order mark at the start (which some editors write) is dropped: TOML
+    text is UTF-8, and the mark is not part of it."""
+    text = text.removeprefix("\ufeff")
     depth = deepest = 0
     for ch in re.sub(r"[^\[\]{}]", "", _SKIP.sub("", text)):
         depth = depth + 1 if ch in "[{" else depth - 1
@@ -230,9 +233,27 @@ def _score_params(v):
         try:
             get_score(name, **params)
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"parameters of a score in [outputs] scores: {name}: "
-                             f"{' '.join(str(exc).split())}") from None
+            msg = " ".join(str(exc).split())
+            named = re.search(r"`(\w+)`", msg)
+            unknown = re.search(r"no parameter\(s\) \['([^']*)'", msg)
+            if named and named.group(1) in params:  # the parameter at fault
+                raise _SubkeyError(f"{name}.{named.group(1)}", params[named.group(1)],
+                                   msg) from None
+            if unknown:
+                raise _SubkeyError(f"{name}.{unknown.group(1)}", params[unknown.group(1)],
+                                   msg) from None
+            raise _SubkeyError(name, params, msg) from None
     return {name: dict(params) for name, params in v.items()}
+
+
+class _SubkeyError(ValueError):
+    """A value check's refusal of one entry inside a table-valued key (``score_params =
+    { onset = { base = "x" } }``): the entry's dotted path below the key, its value and
+    what is allowed, for :func:`_table` to word as ``key.path = value``."""
+
+    def __init__(self, path: str, value, allowed: str):
+        super().__init__(allowed)
+        self.path, self.value = path, value
 
 
 def _striker(v):
@@ -264,6 +285,14 @@ def _size(v):
                          '"500 MB"') from None
 
 
+def _phases(v):
+    if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= MAX_PHASES:
+        raise ValueError(f"an integer in [1, {MAX_PHASES}] (sub-bead shifts of the pulse; "
+                         "4 is the default, 16 already gives the spread within a few per "
+                         "cent)")
+    return int(v)
+
+
 def _steps(v):
     if isinstance(v, bool) or not isinstance(v, int | float) or not (
             math.isfinite(v) and v >= 1):
@@ -274,6 +303,11 @@ def _steps(v):
 #: default (docs/scores.md: the spread of 4 phases is within a few per cent of that of
 #: 16, at 4 times the lattice cost of the scored times).
 PHASES = 4
+#: Most sub-bead phases a scene may ask for: each is one more lattice run to the scored
+#: times, held in memory at once, and the spread of 16 is within a few per cent of the
+#: finest measured (docs/scores.md), so 64 (shifts of 1/64 bead) is more than any
+#: statistic of the spread needs.
+MAX_PHASES = 64
 
 
 #: table -> key -> (check, default).  The one description of a scene file.
@@ -301,7 +335,7 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
                 "theta": (_optional(_number(0, 1, lo_open=True, hi_open=True)), None),
                 "scores": (_names("scores"), ()),
                 "score_params": (_optional(_score_params), None),
-                "phases": (_integer(1), PHASES)},
+                "phases": (_phases, PHASES)},
     # budgets checked before running (compare.cost; defaults there): bytes or "4 GiB"
     "limits": {"max_memory": (_optional(_size), None),
                "max_steps": (_optional(_steps), None)},
@@ -526,10 +560,32 @@ def _table(source, table, given, schema) -> dict:
             continue
         try:
             out[key] = check(given[key])
+        except _SubkeyError as exc:
+            why, _, allowed = str(exc).rpartition("; allowed: ")
+            why = f": {why}" if why else ""
+            raise SceneError(f"{source}: {where}{key}.{exc.path} = {shown(exc.value)} is not "
+                             f"allowed{why}; allowed: {allowed}") from None
         except ValueError as exc:
-            raise SceneError(f"{source}: {where}{key} = {given[key]!r} is not allowed; "
+            raise SceneError(f"{source}: {where}{key} = {shown(given[key])} is not allowed; "
                              f"allowed: {exc}") from None
     return out
+
+
+def shown(value) -> str:
+    """``repr(value)`` with numpy's numbers as Python's (``1e+120``, never
+    ``np.float64(1e+120)``), inside lists, tuples and tables too: how a message shows
+    a value."""
+    return repr(_plain(value))
+
+
+def _plain(value):
+    if type(value).__module__ == "numpy" and hasattr(value, "tolist"):
+        return value.tolist()
+    if isinstance(value, list | tuple):
+        return type(value)(_plain(x) for x in value)
+    if isinstance(value, dict):
+        return {k: _plain(x) for k, x in value.items()}
+    return value
 
 
 def _check_integrator(source, name):

@@ -549,10 +549,15 @@ class Onset(Score):
     tolerance: float = 0.05
 
     def __post_init__(self) -> None:
-        base = get_score(self.base)
-        if isinstance(base, Onset):
-            raise ValueError("`base` must be a per-time score, got 'onset'; allowed: "
-                             f"{tuple(k for k in SCORES if k != 'onset')}")
+        allowed = ", ".join(k for k, cls in SCORES.items() if cls.per_time)
+        try:
+            base = get_score(self.base)
+        except (TypeError, ValueError):
+            raise ValueError(f"`base` must be a per-time score, got {self.base!r} (not a "
+                             f"score); allowed: one of {allowed}") from None
+        if not base.per_time:  # one record per run (onset, lead_speed): no time series
+            raise ValueError(f"`base` must be a per-time score, got {base.name!r} (one "
+                             f"record per run); allowed: one of {allowed}")
         object.__setattr__(self, "base", base)
         object.__setattr__(self, "tolerance", positive("tolerance", self.tolerance))
 
