@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from .bridge import build_chain, contact_grid, continuum_flux, initial_profile, initial_state
-from .scene import Scene, SceneError
+from .scene import MAX_DT, Scene, SceneError, shown
 
 __all__ = ["ContinuumJob", "LatticeJob", "Plan", "bound", "bound_plan", "plan"]
 
@@ -345,6 +345,10 @@ def _caveats(scene: Scene, compared: bool, scored: bool, phases: int) -> tuple:
             out.append("the chain's contacts are bonded (contact_loss = false); the "
                        "continuum's law is the Hertzian one, which differs where "
                        "delta0 + y < 0")
+    if scene.p == 1 and scene.outputs["shock_time"] is True:
+        out.append("p = 1: the flux is linear, so the pulse never breaks and the predicted "
+                   "shock time is infinite; a detector's time on the chain (hump, paper) "
+                   "marks where its test first passed, not a shock")
     if scored and phases == 1:
         out.append("phases = 1: every lattice-continuum score depends on the sub-bead "
                    "phase of the initial pulse (set [outputs] phases > 1 for its spread)")
@@ -364,6 +368,8 @@ def _lattice_job(scene: Scene, sites: int, center: float, shifts: tuple, times: 
             resolve_step(chain, state, integ.name, dt)
     except ValueError as exc:
         raise SceneError(f"{scene.source}: [solvers.lattice] {exc}") from None
+    if dt is not None and dt > MAX_DT:
+        raise SceneError(_step_too_large(scene, integ.name, dt))
     detectors = tuple(scene.outputs["detectors"]) if scene.outputs["shock_time"] is True else ()
     run_times = list(times) or [end]
     if run_times[-1] < end:
@@ -374,6 +380,58 @@ def _lattice_job(scene: Scene, sites: int, center: float, shifts: tuple, times: 
                       phase_times=phase_times, end=end, integrator=integ.name, dt=dt,
                       record=record, stop_at_shock=stop_at_shock, detectors=detectors,
                       max_steps=limits_of(scene).max_steps)
+
+
+def _step_too_large(scene: Scene, integrator: str, dt: float) -> str:
+    """The refusal of a resolved lattice step over :data:`~compare.scene.MAX_DT`,
+    naming the key that made the chain so soft or so heavy (the step is ``h / omega``,
+    and ``omega`` falls as the square root of the mass)."""
+    fx, ini = scene.effects, scene.initial
+    where = (f"{scene.source}: the lattice step {integrator} takes, dt = {dt:.3g}, is over "
+             f"the largest allowed ({MAX_DT:g}, [solvers.lattice] dt)")
+    if fx["masses"] is not None and max(fx["masses"]) > 1.0:
+        heaviest = max(fx["masses"]) * (MAX_DT / dt) ** 2
+        return (f"{where}: set by [effects] masses = {shown(list(fx['masses']))}; allowed: "
+                f"masses up to about {heaviest:.3g} here (the step grows as the square root "
+                "of the mass)")
+    if fx["striker"] is not None:
+        return (f"{where}: set by [effects] striker = {shown(fx['striker'])} (the chain is "
+                f"at rest around the striker); allowed: a larger velocity or [material] "
+                "delta0 > 0")
+    return (f"{where}: set by [material] p = {scene.p:g} with [initial] a = {ini['a']:g}, "
+            f"delta0 = {scene.delta0:g} (stiffness p (delta0 + y)^(p-1)); allowed: a stiffer "
+            "chain (a larger a or delta0)")
+
+
+def _phase_memory(scene: Scene, phases: int, sites: int, scored: int,
+                  continuum: dict) -> float:
+    """Bytes the sub-bead phases after the first hold, all at once, beyond the phase-0
+    run the cost estimate counts: each its initial state (displacements and velocities,
+    and the run's copy of them with the strain), its snapshots at the ``scored`` times
+    (strain and velocity) and every method's field at its times."""
+    from continuum.solve import SOLVERS  # a plan with scores has loaded it
+
+    contacts = sites + 1
+    per_phase = (2.0 * sites + 3.0 * contacts + scored * 2.0 * contacts) * 8.0
+    for method, times in continuum.items():
+        per_site = (scene.solvers[method].get("cells_per_site")
+                    or SOLVERS[method].default_cells_per_site)
+        per_phase += 8.0 * per_site * contacts * len(times)
+    return (phases - 1) * per_phase
+
+
+def _check_phases(scene: Scene, phases: int, base_bytes: float, extra: float) -> None:
+    """Refuse ``[outputs] phases`` when its runs, held at once, are over the memory
+    budget: before any of their initial states is built."""
+    from .cost import BudgetError, _size, limits_of
+
+    budget = limits_of(scene).max_memory
+    if base_bytes + extra > budget:
+        raise BudgetError(f"{scene.source}: needs about {_size(base_bytes + extra)} of "
+                          f"memory, over the budget {_size(budget)}: driven by [outputs] "
+                          f"phases = {phases} ({_size(extra)} for the {phases - 1} runs at "
+                          "sub-bead shifts, held at once); allowed: fewer phases, raise "
+                          "[limits] max_memory (or --max-memory), or ask for less")
 
 
 def _continuum_job(scene: Scene, method: str, times: tuple, centers: tuple,
@@ -421,7 +479,33 @@ def _resolved(scene: Scene, sites, center, lattice_job, jobs) -> Scene:
     return dataclasses.replace(resolved, source=scene.source)
 
 
-def _frame(scene: Scene, t_s: float | None, speed: float) -> dict:
+class _Unbounded(SceneError):
+    """A size of the plan past a float: refused by :func:`bound` as by :func:`plan`
+    (the bound's sizes are below the plan's, so what overflows there overflows here)."""
+
+
+def _lattice_time(scene: Scene, t, t_s: float | None, reason: str | None) -> float:
+    """The lattice time of the profile time ``t`` (a :class:`~compare.scene.TimeSpec`),
+    or a refusal naming ``[outputs] profile_times`` and the value written."""
+    written = f'"{t}"' if t.in_ts else f"{t}"
+    if t.in_ts and not (t_s is not None and math.isfinite(t_s) and t_s > 0):
+        why = (f"at p = {scene.p:g} the flux is linear and the pulse never breaks, so there "
+               "is no shock time" if scene.p == 1 else
+               f"the predicted shock time is {t_s!r}" + (f" ({reason})" if reason else ""))
+        raise SceneError(f"{scene.source}: [outputs] profile_times holds {written}, a time "
+                         f"in units of the predicted shock time Ts, but {why}; allowed: "
+                         "absolute lattice times" + ("" if scene.p == 1 else
+                                                     " (or [outputs] theta for a degenerate "
+                                                     "prediction)"))
+    value = t.resolve(t_s)
+    if not math.isfinite(value):
+        raise _Unbounded(f"{scene.source}: [outputs] profile_times holds {written}, which "
+                         f"overflows a float in lattice time (t = {value!r}); allowed: times "
+                         "whose lattice time is a finite number")
+    return value
+
+
+def _frame(scene: Scene, t_s: float | None, speed: float, reason: str | None = None) -> dict:
     """The lattice's part of the plan (``lattice``, ``lattice_end``, ``snapshot_times``,
     ``record``, ``stop_at_shock``, ``sites``, ``center``) for the predicted shock time
     ``t_s`` (lattice units) and the pulse's largest characteristic speed ``speed``.
@@ -433,7 +517,7 @@ def _frame(scene: Scene, t_s: float | None, speed: float) -> dict:
     out = scene.outputs
     times = out["profile_times"] or ()
     numerical = out["shock_time"] is True
-    snapshots = tuple(sorted({t.resolve(t_s) for t in times}))
+    snapshots = tuple(sorted({_lattice_time(scene, t, t_s, reason) for t in times}))
     edges = out.get("edges", False)  # measured on the space-time record
     lattice = bool(snapshots or out["spacetime"] or numerical or edges)
     stop_at_shock = numerical and not snapshots and not out["spacetime"]
@@ -460,12 +544,29 @@ def _frame(scene: Scene, t_s: float | None, speed: float) -> dict:
     sites = scene.chain["sites"]
     if sites == "auto":
         span = 2 * width + travel
+        if not span / eps < 2.0**63:  # more beads than [chain] sites can say (or inf)
+            raise _Unbounded(f"{scene.source}: [chain] sites = \"auto\" needs a chain of "
+                             f"{span / eps:.3g} beads for the pulse to travel to t = "
+                             f"{end:.6g}, set by {_end_key(scene)}; allowed: an earlier "
+                             "time (a chain of fewer than 2^63 beads), or [chain] sites")
         sites = int(math.ceil(span / eps)) + 20
     length = sites * eps
     if center is None:
         center = width if scene.initial["direction"] > 0 else length - width
     return dict(lattice=lattice, lattice_end=end, snapshot_times=snapshots, record=record,
                 stop_at_shock=stop_at_shock, sites=sites, center=center)
+
+
+def _end_key(scene: Scene) -> str:
+    times = scene.outputs["profile_times"]
+    if times:
+        return f"[outputs] profile_times = {_times_written(times)}"
+    return f"[outputs] shock_time = true (a search to {SHOCK_SEARCH_FACTOR:g} Ts)"
+
+
+def _times_written(times) -> str:
+    shown_times = [f'"{t}"' if t.in_ts else f"{t}" for t in times[:4]]
+    return "[" + ", ".join(shown_times) + (", ...]" if len(times) > 4 else "]")
 
 
 def bound(scene: Scene, limits=None) -> None:
@@ -500,12 +601,17 @@ def bound_plan(scene: Scene) -> Plan | None:
     out = scene.outputs
     times = out["profile_times"] or ()
     t_s = None
+    if scene.p == 1:  # a linear flux never breaks: no time in units of Ts resolves
+        for t in times:
+            _lattice_time(scene, t, math.inf, None)
     if out["shock_time"] or any(t.in_ts for t in times):
         t_s = shock_time_floor(scene)
         if t_s is None:
             return None
     try:
         frame = _frame(scene, t_s, speed_floor(scene))
+    except _Unbounded:  # past a float already with the lower bounds: past it in the plan
+        raise
     except SceneError:  # what plan() refuses with its own message, once t_s is known
         return None
     if not frame["lattice"]:
@@ -530,7 +636,7 @@ def plan(scene: Scene) -> Plan:
     times = out["profile_times"] or ()
     needs_ts = bool(out["shock_time"]) or any(t.in_ts for t in times)
     t_s, degenerate, reason = _predict(scene) if needs_ts else (None, False, None)
-    frame = _frame(scene, t_s, _max_speed(scene))
+    frame = _frame(scene, t_s, _max_speed(scene), reason)
     snapshots, lattice, end = frame["snapshot_times"], frame["lattice"], frame["lattice_end"]
     sites, center, eps = frame["sites"], frame["center"], scene.eps
 
@@ -559,8 +665,11 @@ def plan(scene: Scene) -> Plan:
     from .cost import check
 
     # over its budget (or off the chain): refused before the chain of a huge request is built
-    check(Plan(scene=scene, **fields))
+    cost = check(Plan(scene=scene, **fields))
     scored = tuple(sorted({T / eps for ts in continuum.values() for T in ts}))
+    if phases > 1:  # the other phases' runs, held at once: refused before their states
+        _check_phases(scene, phases, cost.memory_bytes,
+                      _phase_memory(scene, phases, sites, len(scored), continuum))
     lattice_job = (_lattice_job(scene, sites, center, shifts, snapshots,
                                 scored if phases > 1 else (), end, frame["record"],
                                 frame["stop_at_shock"])

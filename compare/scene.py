@@ -22,8 +22,9 @@ from pathlib import Path
 
 from ._checks import parse_size
 
-__all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "MAX_PHASES", "SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec",
-           "builtin_scenes", "names", "parse_toml", "read_input"]
+__all__ = ["MAX_DT", "MAX_FILE_BYTES", "MAX_NESTING", "MAX_PHASES", "SCENE_SCHEMA", "Scene",
+           "SceneError", "TimeSpec", "builtin_scenes", "names", "parse_toml", "read_input",
+           "shown"]
 
 #: Largest scene or sweep file read, in bytes (the built-in scenes are about 1 KB).
 MAX_FILE_BYTES = 1 << 20
@@ -340,8 +341,10 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
     "limits": {"max_memory": (_optional(_size), None),
                "max_steps": (_optional(_steps), None)},
 }
+#: The largest lattice step a scene holds (``[solvers.lattice] dt``, given or resolved).
+MAX_DT = 1e3
 LATTICE_SOLVER = {"integrator": (_string, "auto"),
-                  "dt": (_optional(_number(0, 1e3, lo_open=True)), None)}
+                  "dt": (_optional(_number(0, MAX_DT, lo_open=True)), None)}
 #: Scene-level keys of a [solvers.<method>] table; the rest are the method's own options.
 #: cells_per_site defaults to 1 for the exact methods (their cell centres sit on the
 #: contacts X = eps n: point values, no interpolation) and to 4 for time-stepping ones.

@@ -99,10 +99,12 @@ def axis_values(axis: str, spec, source: str = "<sweep>") -> tuple:
                 or (hi - lo) / step < 0):
             _fail(source, f'[axes] "{axis}" step = {step!r} is not allowed; allowed: a '
                           "non-zero number of the sign of stop - start")
-        n = math.floor((hi - lo) / step * (1 + 1e-12) + 1e-9) + 1
-        if n > _MAX_POINTS:
-            _fail(source, f'[axes] "{axis}" gives {n} values; allowed: at most {_MAX_POINTS}')
-        return tuple(_round(lo + i * step) for i in range(n))
+        span = hi / step - lo / step  # in steps: no overflow of hi - lo
+        if not span < _MAX_POINTS:  # counted before any value is made (inf, nan too)
+            _fail(source, f'[axes] "{axis}" range = {spec["range"]!r}, step = {step!r} gives '
+                          f"{span + 1:.3g} values; allowed: at most {_MAX_POINTS}")
+        n = math.floor(span * (1 + 1e-12) + 1e-9) + 1
+        return _finite(source, axis, spec, tuple(_round(_nth(lo, step, i)) for i in range(n)))
     if set(spec) != {kind, "num"}:
         _fail(source, f'[axes] "{axis}" = {spec!r} is not allowed; allowed: {forms}')
     num = _count(source, axis, spec)
@@ -112,11 +114,29 @@ def axis_values(axis: str, spec, source: str = "<sweep>") -> tuple:
                           "two positive numbers")
         if num == 1:
             return (_round(lo),)
-        r = math.log(hi / lo)
-        return tuple(_round(lo * math.exp(r * i / (num - 1))) for i in range(num))
+        a, b = math.log(lo), math.log(hi)  # in logs: hi / lo may be past a float
+        values = [math.exp(a + (b - a) * i / (num - 1)) for i in range(num)]
+        values[0], values[-1] = lo, hi  # the ends exactly
+        return _finite(source, axis, spec, tuple(_round(v) for v in values))
     if num == 1:
         return (_round(lo),)
-    return tuple(_round(lo + (hi - lo) * i / (num - 1)) for i in range(num))
+    return _finite(source, axis, spec, tuple(  # weights: hi - lo may be past a float
+        _round(lo * (1 - i / (num - 1)) + hi * (i / (num - 1))) for i in range(num)))
+
+
+def _nth(lo: float, step: float, i: int) -> float:
+    """``lo + i step``, in units of the step where ``i step`` alone is past a float."""
+    v = lo + i * step
+    return v if math.isfinite(v) else (lo / step + i) * step
+
+
+def _finite(source, axis, spec, values: tuple) -> tuple:
+    """``values``, refused naming the axis when one is not a finite float."""
+    bad = next((v for v in values if not math.isfinite(v)), None)
+    if bad is not None:
+        _fail(source, f'[axes] "{axis}" = {spec!r} gives the value {bad!r}; allowed: '
+                      "values within a float's range")
+    return values
 
 
 def _check_axis_key(source, axis):
@@ -207,17 +227,8 @@ class Sweep:
         mode = data.get("mode", "grid")
         if mode not in ("grid", "zip"):
             _fail(source, f"mode = {mode!r} is not allowed; allowed: 'grid' or 'zip'")
-        base = cls._base(data.get("base"), source, Path(folder))
-        outputs = data.get("outputs", {})
-        if not isinstance(outputs, dict):
-            _fail(source, f"outputs = {outputs!r} is not allowed; allowed: a table")
-        if outputs:
-            d = base.to_dict()
-            d["outputs"].update(outputs)
-            try:
-                base = Scene.from_dict(d, source=f"{source} [outputs]")
-            except SceneError as exc:
-                raise SceneError(str(exc).replace("[outputs] [outputs]", "[outputs]")) from None
+        # the axes first: their sizes are counted and refused before the base scene
+        # (and the continuum's registry its methods need) is loaded
         axes = data.get("axes")
         if not isinstance(axes, dict) or not axes:
             _fail(source, "[axes] is missing or empty; allowed: a table of scene keys, e.g. "
@@ -241,6 +252,17 @@ class Sweep:
             len(next(iter(parsed.values())))
         if n > _MAX_POINTS:
             _fail(source, f"the axes span {n} points; allowed: at most {_MAX_POINTS}")
+        base = cls._base(data.get("base"), source, Path(folder))
+        outputs = data.get("outputs", {})
+        if not isinstance(outputs, dict):
+            _fail(source, f"outputs = {outputs!r} is not allowed; allowed: a table")
+        if outputs:
+            d = base.to_dict()
+            d["outputs"].update(outputs)
+            try:
+                base = Scene.from_dict(d, source=f"{source} [outputs]")
+            except SceneError as exc:
+                raise SceneError(str(exc).replace("[outputs] [outputs]", "[outputs]")) from None
         sweep = cls(name=data.get("name", base.name), description=data.get("description", ""),
                     base=base, axes=parsed, mode=mode, source=source, text=text)
         sweep.points()  # every point must be a valid scene: fail now, not mid-sweep
