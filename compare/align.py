@@ -188,6 +188,8 @@ def align(run, field, eps: float, *, amplitude: float | None = None,
     :math:`O(\Delta x^2)`) wherever :math:`Y` is smooth. Point values
     (``"centers"``) are interpolated as they are.
     """
+    _has("run", run, ("t", "n", "strain"), "a lattice.LatticeRun")
+    _has("field", field, ("t", "x", "strain"), "a continuum.ContinuumField")
     eps = positive("eps", eps)
     if outside not in OUTSIDE:
         raise ValueError(f"`outside` must be one of {OUTSIDE}, got {outside!r}")
@@ -215,6 +217,15 @@ def align(run, field, eps: float, *, amplitude: float | None = None,
                           if k in getattr(field, "meta", {})},
             "outside": outside}
     return align_arrays(t, run.n, run.strain, continuum, eps, amplitude=amplitude, meta=meta)
+
+
+def _has(name: str, value, attributes: tuple, what: str) -> None:
+    """A ``TypeError`` naming the argument unless ``value`` has every attribute."""
+    missing = [a for a in attributes if not hasattr(value, a)]
+    if missing:
+        shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:57] + "..."
+        raise TypeError(f"`{name}` must be {what} (with {', '.join(attributes)}), got "
+                        f"{type(value).__name__} {shown}")
 
 
 def align_arrays(t, n, lattice, continuum, eps: float, *, amplitude: float | None = None,

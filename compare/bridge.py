@@ -94,11 +94,14 @@ def continuum_flux(scene: Scene):
     return Flux(p=scene.p, delta0=scene.delta0, direction=scene.initial["direction"])
 
 
-def contact_grid(contacts: np.ndarray, eps: float, cells_per_site: int):
+def contact_grid(contacts: np.ndarray, eps: float, cells_per_site: int,
+                 max_memory: float | None = None):
     """Cells covering the contacts ``X = eps n``, ``cells_per_site`` per contact (with
-    1 the cell centres sit on the contacts)."""
+    1 the cell centres sit on the contacts); ``max_memory``: the grid's memory cap (the
+    scene's budget; default the continuum's, 4 GiB), which its solves take too."""
     from continuum.fv import Grid
 
     first, n = int(contacts[0]), int(contacts.size)
+    cap = {} if max_memory is None else {"max_memory": max_memory}
     return Grid(x_min=eps * (first - 0.5), x_max=eps * (first + n - 0.5),
-                cells=cells_per_site * n)
+                cells=cells_per_site * n, **cap)

@@ -71,6 +71,9 @@ class LatticeJob:
     max_steps : int
         The step budget of each run (``[limits] max_steps``): beyond it a run stops
         with ``IncompleteRunError``.
+    max_memory : int
+        The memory budget (``[limits] max_memory``), passed to each run as its cap
+        (``lattice.simulate(max_memory=...)``).
     """
 
     chain: Any
@@ -84,6 +87,7 @@ class LatticeJob:
     stop_at_shock: bool = False
     detectors: tuple = ()
     max_steps: int = 100_000_000
+    max_memory: int = 4 * 2**30
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -379,7 +383,8 @@ def _lattice_job(scene: Scene, sites: int, center: float, shifts: tuple, times: 
     return LatticeJob(chain=chain, states=states, times=tuple(run_times),
                       phase_times=phase_times, end=end, integrator=integ.name, dt=dt,
                       record=record, stop_at_shock=stop_at_shock, detectors=detectors,
-                      max_steps=limits_of(scene).max_steps)
+                      max_steps=limits_of(scene).max_steps,
+                      max_memory=limits_of(scene).max_memory)
 
 
 def _step_too_large(scene: Scene, integrator: str, dt: float) -> str:
@@ -439,6 +444,8 @@ def _continuum_job(scene: Scene, method: str, times: tuple, centers: tuple,
     from continuum.solve import SOLVERS, get_solver
     from continuum.solver import floored_flux
 
+    from .cost import limits_of
+
     cls = SOLVERS[method]
     opts = dict(scene.solvers[method])
     per_site = opts.pop("cells_per_site") or cls.default_cells_per_site
@@ -459,7 +466,8 @@ def _continuum_job(scene: Scene, method: str, times: tuple, centers: tuple,
     except ValueError as exc:
         raise SceneError(f"{scene.source}: [solvers.{method}] {exc}") from None
     return ContinuumJob(method=method, flux=flux, profiles=profiles,
-                        grid=contact_grid(contacts, scene.eps, per_site), times=times,
+                        grid=contact_grid(contacts, scene.eps, per_site,
+                                          limits_of(scene).max_memory), times=times,
                         options=solver.options(), cells_per_site=per_site)
 
 

@@ -72,13 +72,14 @@ def _lattice(pl: Plan, timings: dict):
     start = _time.perf_counter()
     result = simulate(job.chain, job.states[0], list(job.times), integrator=job.integrator,
                       dt=job.dt, record=job.record, stop=stop, progress=job.end > 2000,
-                      max_steps=job.max_steps)
+                      max_steps=job.max_steps, max_memory=job.max_memory)
     timings["lattice"] = _time.perf_counter() - start
     runs = [_snapshots(result, pl.snapshot_times)]
     if len(job.states) > 1:
         start = _time.perf_counter()
         runs += [simulate(job.chain, state, list(job.phase_times), integrator=job.integrator,
-                          dt=job.dt, max_steps=job.max_steps) for state in job.states[1:]]
+                          dt=job.dt, max_steps=job.max_steps, max_memory=job.max_memory)
+                 for state in job.states[1:]]
         timings["lattice.phases"] = _time.perf_counter() - start
     return runs, detectors
 

@@ -18,6 +18,7 @@ from .errors import (
     ContinuumError,
     IncompleteRunError,
     NonFiniteError,
+    TooLargeError,
     UnboundedSpeedError,
 )
 from .field import ContinuumField, FieldStats
@@ -59,6 +60,7 @@ __all__ = [
     "Solver",
     "Step",
     "TIME_STEPPERS",
+    "TooLargeError",
     "UnboundedSpeedError",
     "characteristic_profile",
     "get_solver",

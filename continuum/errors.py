@@ -21,6 +21,7 @@ __all__ = [
     "ContinuumError",
     "IncompleteRunError",
     "NonFiniteError",
+    "TooLargeError",
     "UnboundedSpeedError",
 ]
 
@@ -78,3 +79,11 @@ class IncompleteRunError(ContinuumError):
 
 class ContactLossError(ContinuumError):
     """A finite-volume state fell below contact loss, ``delta0 + Y < 0``."""
+
+
+class TooLargeError(ValueError):
+    """A request whose arrays would be over the memory cap of one call (``Grid(...,
+    max_memory=...)``, ``solve(..., max_memory=...)``, 4 GiB by default): bad input,
+    refused before anything of its size is allocated, the message naming the
+    parameter, its value and the allowed range. A ``ValueError``, not a
+    :class:`ContinuumError`: nothing ran (``lattice.TooLargeError`` is its twin)."""

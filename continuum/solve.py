@@ -73,6 +73,8 @@ def solve(
     grid: Grid,
     times: np.ndarray,
     method: str | type[Solver] | Solver = "muscl",
+    *,
+    max_memory: float | None = None,
     **options,
 ) -> ContinuumField:
     """Solve the quasi-continuum ``Y_T + f(Y)_X = 0`` from ``profile`` on ``grid``.
@@ -94,6 +96,10 @@ def solve(
     method : str, Solver class or Solver
         A name in :data:`SOLVERS` (``"characteristics"``, ``"lax_oleinik"``,
         ``"godunov"``, ``"muscl"``), a class, or a configured instance.
+    max_memory : float, optional
+        Memory cap in bytes of this call (default: the grid's, 4 GiB): a run whose
+        stored times and work arrays are over it is refused before anything is
+        allocated (:class:`~continuum.errors.TooLargeError`).
     **options
         The method's options, e.g. ``limiter="van_leer"``, ``cfl=0.4``,
         ``boundary="periodic"``, ``time_stepping="ssp_rk3"``, ``max_steps``, ``theta``.
@@ -112,4 +118,5 @@ def solve(
     >>> field.strain.shape
     (2, 300)
     """
-    return get_solver(method, **options).run(flux, profile, grid, times)
+    return get_solver(method, **options).run(flux, profile, grid, times,
+                                             max_memory=max_memory)

@@ -18,6 +18,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from ._checks import positive
 from .field import ContinuumField, FieldStats
 from .flux import CappedFlux, Flux
 from .profiles import Profile
@@ -25,6 +26,9 @@ from .profiles import Profile
 __all__ = ["BOUNDARIES", "Outcome", "Solver", "as_times", "floored_flux", "flux_meta",
            "speed_bound"]
 
+#: Arrays of one value a cell that any method's run holds besides its stored times (the
+#: state, its ghost-padded copy, interface states and fluxes, stage copies): a floor.
+WORK_ARRAYS = 8
 #: The boundary conditions of the continuum methods, name -> meaning: the package's one
 #: vocabulary. Each method offers a subset, its class attribute ``boundaries``.
 BOUNDARIES = {
@@ -189,8 +193,29 @@ class Solver(ABC):
         """The options of this solver as a plain dict (its dataclass fields)."""
         return asdict(self)  # type: ignore[call-overload]
 
+    def memory_bytes(self, cells: int, n_times: int) -> float:
+        """Bytes a run on ``cells`` cells storing ``n_times`` times holds at least: the
+        stored field (two for the p-system: strain and velocity) and
+        :data:`WORK_ARRAYS` arrays of one value a cell."""
+        fields = 2 if self.model == "p_system" else 1
+        return 8.0 * cells * (fields * n_times + WORK_ARRAYS)
+
+    def _check_memory(self, grid, times: np.ndarray, cap: float) -> None:
+        from .errors import TooLargeError
+        from .fv.grid import _size
+
+        need = self.memory_bytes(grid.cells, times.size)
+        if need > cap:
+            most = int(cap / (8.0 * grid.cells)) - WORK_ARRAYS
+            allowed = (f"at most {most // (2 if self.model == 'p_system' else 1)} times on "
+                       "this grid" if most >= 1 else "a coarser grid")
+            raise TooLargeError(
+                f"{self.name}: `times` holds {times.size} times x `grid` of {grid.cells} "
+                f"cells: at least {_size(need)}, over `max_memory` = {_size(cap)}; "
+                f"allowed: {allowed}, or a larger `max_memory`")
+
     def run(self, flux: Flux | CappedFlux, profile: Profile, grid,
-            times: np.ndarray) -> ContinuumField:
+            times: np.ndarray, *, max_memory: float | None = None) -> ContinuumField:
         """Solve ``Y_T + f(Y)_X = 0`` from ``profile`` on ``grid`` and store ``times``.
 
         Parameters
@@ -201,11 +226,20 @@ class Solver(ABC):
         grid : Grid
         times : array_like, shape (n_t,)
             Strictly increasing snapshot times ``T >= 0``.
+        max_memory : float, optional
+            Memory cap in bytes (default: the grid's, 4 GiB unless it was given one): the
+            field at every time and the method's work arrays (:meth:`memory_bytes`),
+            counted before any is allocated.
 
         Returns
         -------
         ContinuumField
             ``strain`` of shape ``(n_t, grid.cells)``.
+
+        Raises
+        ------
+        TooLargeError
+            The run would hold more than ``max_memory`` (a ``ValueError``: nothing ran).
         """
         from .fv.grid import Grid  # continuum.fv imports this module
 
@@ -216,6 +250,8 @@ class Solver(ABC):
         if not isinstance(grid, Grid):
             raise TypeError(f"`grid` must be a Grid, got {type(grid).__name__}")
         times = as_times(times)
+        self._check_memory(grid, times, grid.max_memory if max_memory is None else
+                           positive("max_memory", max_memory))
         missing = [m for m in self.requires if importlib.util.find_spec(m) is None]
         if missing:
             raise ModuleNotFoundError(

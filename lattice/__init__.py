@@ -22,6 +22,7 @@ import types
 _API = {
     "BOUNDARIES": "chain", "Chain": "chain",
     "IncompleteRunError": "errors", "LatticeError": "errors", "NonFiniteError": "errors",
+    "TooLargeError": "errors",
     "DOP853": "integrators", "INTEGRATORS": "integrators", "Auto": "integrators",
     "BlanesMoan4": "integrators", "Integrator": "integrators", "Verlet": "integrators",
     "Yoshida4": "integrators", "Yoshida6": "integrators", "get_integrator": "integrators",
@@ -35,7 +36,8 @@ _API = {
 __all__ = [
     "BOUNDARIES", "DOP853", "FPUT", "INTEGRATORS", "LAWS", "Auto", "BlanesMoan4", "Chain",
     "ForceLaw", "Hertz", "IncompleteRunError", "Integrator", "LatticeError", "LatticeRun",
-    "Linear", "NonFiniteError", "RunStats", "State", "Toda", "Verlet", "Yoshida4",
+    "Linear", "NonFiniteError", "RunStats", "State", "Toda", "TooLargeError", "Verlet",
+    "Yoshida4",
     "Yoshida6", "get_integrator", "resolve_step", "simulate", "stability_bound",
 ]
 

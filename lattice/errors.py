@@ -20,7 +20,7 @@ continuum.ContinuumError)`` or the two classes of one name.
 
 from __future__ import annotations
 
-__all__ = ["IncompleteRunError", "LatticeError", "NonFiniteError"]
+__all__ = ["IncompleteRunError", "LatticeError", "NonFiniteError", "TooLargeError"]
 
 
 class LatticeError(RuntimeError):
@@ -55,3 +55,10 @@ class IncompleteRunError(LatticeError):
     """A run ended before its last requested time without being asked to stop (the
     shared contract in the module docstring; ``continuum.IncompleteRunError`` is its
     twin)."""
+
+
+class TooLargeError(ValueError):
+    """A request whose arrays would be over the memory cap of one call
+    (``simulate(max_memory=...)``, 4 GiB by default): bad input, refused before anything
+    of its size is allocated, the message naming the parameter, its value and the
+    allowed range. A ``ValueError``, not a :class:`LatticeError`: nothing ran."""

@@ -17,13 +17,13 @@ import numpy as np
 from . import _kernels as K
 from . import _validate as check
 from .chain import BOUNDARIES, Chain
-from .errors import IncompleteRunError, NonFiniteError
+from .errors import IncompleteRunError, NonFiniteError, TooLargeError
 from .integrators import Composition
 from .laws import Hertz
 from .stability import resolve_step
 from .state import State
 
-__all__ = ["MAX_STEPS", "LatticeRun", "RunStats", "simulate"]
+__all__ = ["MAX_MEMORY", "MAX_STEPS", "LatticeRun", "RunStats", "simulate"]
 
 #: Steps between two finiteness checks of a fixed-step run.
 CHECK_EVERY = 4096
@@ -34,6 +34,15 @@ CHECK_EVERY = 4096
 MAX_STEPS = 100_000_000
 #: Force evaluations of one DOP853 step (its budget is counted in evaluations).
 DOP853_STAGES = 12
+#: Default memory cap of one run (``simulate(max_memory=...)``), in bytes: what its
+#: snapshots, record and landing times would hold is counted from their numbers before
+#: any is made, and a run over the cap is refused (:class:`~lattice.errors.TooLargeError`).
+MAX_MEMORY = 4 * 2**30
+#: Bytes a run holds per stored snapshot beyond its numbers (the strain and velocity
+#: arrays' headers, the time and energy as Python floats, the entries of the lookup
+#: sets and lists, the requested time in ``meta``), per record row and per landing of
+#: a ``stop`` check: rounded up from ``sys.getsizeof`` of each.
+SNAPSHOT_OVERHEAD, RECORD_OVERHEAD, LANDING_OVERHEAD = 450, 300, 150
 
 
 @dataclass(frozen=True)
@@ -288,8 +297,60 @@ def _check_times(times) -> np.ndarray:
     return t
 
 
+def _run_bytes(chain: Chain, snapshots: float, rows: float, checks: float) -> dict:
+    """Bytes a run holds at its end, by part: ``snapshots`` stored profiles (strain and
+    velocity, each kept in a list and then copied into one array), ``rows`` of the
+    space-time record (the same) and ``checks`` landing times of a ``stop`` check."""
+    contacts, sites = chain.n_contacts, chain.sites
+    return {"times": snapshots * (2 * 8.0 * (contacts + sites) + SNAPSHOT_OVERHEAD),
+            "record": rows * (2 * 8.0 * contacts + RECORD_OVERHEAD),
+            "stop.interval": checks * LANDING_OVERHEAD}
+
+
+def _size(n: float) -> str:
+    for unit, scale in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if n >= scale:
+            return f"{n / scale:.3g} {unit}"
+    return f"{n:.0f} B"
+
+
+def _check_memory(chain: Chain, times: np.ndarray, record, interval, max_memory) -> None:
+    """Refuse a run whose snapshots, record and landing times are over ``max_memory``
+    bytes, from their numbers alone (nothing of their size exists yet)."""
+    end = float(times[-1])
+    rows = math.floor(end / record) + 1.0 if record is not None and math.isfinite(
+        end / record) else (math.inf if record is not None else 0.0)
+    checks = end / interval if interval is not None else 0.0
+    parts = _run_bytes(chain, float(times.size), rows, checks)
+    total = sum(parts.values())
+    if total <= max_memory:
+        return
+    key = max(parts, key=parts.get)
+    per = {"times": 2 * 8.0 * (chain.n_contacts + chain.sites) + SNAPSHOT_OVERHEAD,
+           "record": 2 * 8.0 * chain.n_contacts + RECORD_OVERHEAD,
+           "stop.interval": float(LANDING_OVERHEAD)}[key]
+    other = sum(v for k, v in parts.items() if k != key)
+    room = max(max_memory - other, 0.0) / per  # how many of them fit
+    if key == "times":
+        what = (f"`times` holds {times.size} snapshot times x {chain.n_contacts} contacts "
+                f"and {chain.sites} beads")
+        allowed = f"at most about {int(room)} times here"
+    elif key == "record":
+        what = (f"`record` = {record!r} gives {rows:.3g} rows of the space-time record to "
+                f"t = {end:.6g} x {chain.n_contacts} contacts")
+        allowed = (f"record >= {end / max(room - 1.0, 1.0):.3g} here" if room >= 2
+                   else "no record")
+    else:
+        what = f"`stop.interval` = {interval!r} gives {checks:.3g} checks to t = {end:.6g}"
+        allowed = f"stop.interval >= {end / max(room, 1.0):.3g} here"
+    held = f"about {_size(total)}" if math.isfinite(total) else "more than a float counts"
+    raise TooLargeError(f"{what}: {held} held at once, over `max_memory` = "
+                        f"{_size(max_memory)}; allowed: {allowed}, or a larger `max_memory`")
+
+
 def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, record=None,
-             stop=None, progress=False, max_steps=MAX_STEPS) -> LatticeRun:
+             stop=None, progress=False, max_steps=MAX_STEPS,
+             max_memory=MAX_MEMORY) -> LatticeRun:
     """Integrate ``chain`` from ``state`` and store the strain at ``times``.
 
     Parameters
@@ -315,6 +376,10 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
         steps to the last time exceed it is refused before it starts (without ``stop``;
         with ``stop`` it raises when the budget runs out); ``dop853`` raises once its
         force evaluations exceed 12 per budgeted step.
+    max_memory : float
+        Memory cap in bytes, ``> 0`` (default :data:`MAX_MEMORY`, 4 GiB): the snapshots,
+        the record and the ``stop`` landing times the run would hold, counted from
+        their numbers before any is made; a run over it is refused.
 
     Returns
     -------
@@ -322,6 +387,8 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
 
     Raises
     ------
+    TooLargeError
+        What the run would hold is over ``max_memory`` (a ``ValueError``: nothing ran).
     IncompleteRunError
         The run needs more than ``max_steps`` steps.
     NonFiniteError
@@ -339,19 +406,23 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     state.check_against(chain)
     times = _check_times(times)
     max_steps = check.integer("max_steps", max_steps, 1, 2**62)
+    max_memory = check.positive("max_memory", max_memory)
+    if record is not None:
+        record = check.positive("record", record)
+    interval = getattr(stop, "interval", None) if stop is not None else None
+    if interval is not None:
+        interval = check.positive("stop.interval", interval)
+    _check_memory(chain, times, record, interval, max_memory)  # before any of its arrays
     integ, step = resolve_step(chain, state, integrator, dt)
 
     end = float(times[-1])
     landings = {float(t) for t in times}
     rec_times = np.empty(0)
     if record is not None:
-        record = check.positive("record", record)
         rec_times = np.arange(0.0, end + 0.5 * record, record)
         rec_times = rec_times[rec_times <= end]
         landings |= set(rec_times.tolist())
-    interval = getattr(stop, "interval", None) if stop is not None else None
     if interval is not None:
-        interval = check.positive("stop.interval", interval)
         landings |= set(np.arange(interval, end, interval).tolist())
     landings = np.array(sorted(landings))
     if step is not None and stop is None:
@@ -380,7 +451,9 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
     if progress:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=end, unit="t", desc=f"lattice {integ.name}", leave=False)
+        # whole units of lattice time: a float total prints as 0/4283.7857802220315
+        bar = tqdm(total=max(1, math.ceil(end)), unit="t", desc=f"lattice {integ.name}",
+                   leave=False)
     clock = 0.0
     t_now = 0.0
     for t_next in landings:
@@ -388,9 +461,9 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
         s, e = _advance_checked(integ, sys, t_now, float(t_next), step)
         clock += _time.perf_counter() - t0
         steps, fevals = steps + s, fevals + e
-        if bar is not None:
-            bar.update(float(t_next) - t_now)
         t_now = float(t_next)
+        if bar is not None:
+            bar.update(min(math.floor(t_now), bar.total) - bar.n)
         strain = None
         if t_now in snap_set:
             strain = sys.strain(t_now)
@@ -408,6 +481,8 @@ def simulate(chain: Chain, state: State, times, integrator="auto", dt=None, reco
                 stopped, stop_time = True, t_now
                 break
     if bar is not None:
+        if not stopped:  # the last, fractional unit reached too
+            bar.update(bar.total - bar.n)
         bar.close()
 
     stats = RunStats(steps=steps, force_evaluations=fevals, wall_seconds=clock,

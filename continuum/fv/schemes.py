@@ -24,6 +24,7 @@ right for ``-1``; zero gradient downstream).
 
 from __future__ import annotations
 
+import math
 import time as _time
 from abc import abstractmethod
 from dataclasses import dataclass
@@ -160,7 +161,29 @@ class FiniteVolume(Solver):
                 f"`inflow` = {self.inflow!r} is below contact loss; allowed: "
                 f"inflow >= -delta0 = {floor!r}"
             )
+        if self.tvd:
+            self._check_steps(flux, u0, grid.dx, times)
         return march(self, flux, u0, grid.dx, times)
+
+    def _check_steps(self, flux, u0: np.ndarray, dx: float, times: np.ndarray) -> None:
+        """Refuse at once a run that needs more than ``max_steps`` steps, as
+        ``lattice.simulate`` does: a TVD scheme keeps the states within the range of
+        the data (and the inflow), so every step's speed ``max |f'|`` over the current
+        range is at least the smaller of ``|f'|`` at the range's ends (``|f'|`` is
+        monotone), and ``dt <= cfl dx`` over it; and each time after 0 takes a step."""
+        lo, hi = float(u0.min()), float(u0.max())
+        if self.inflow is not None:
+            lo, hi = min(lo, self.inflow), max(hi, self.inflow)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            slowest = float(np.min(np.abs(flux.df(np.array((lo, hi), dtype=float)))))
+            least = float(times[-1]) * slowest / (self.cfl * dx)
+        least = max(least, float(np.count_nonzero(times > 0)))  # a step or more per time
+        if math.isfinite(least) and least > self.max_steps:
+            raise IncompleteRunError(
+                f"{self.name}: needs at least {least:.3g} steps to T = {float(times[-1]):.6g} "
+                f"(dt <= cfl dx / {slowest:.3g}, the slowest speed of the data's range), "
+                f"beyond the step budget `max_steps` = {self.max_steps}; raise `max_steps`, "
+                "shorten `times` or coarsen the grid")
 
 
 def _fill(ext: np.ndarray, u: np.ndarray, g: int, boundary: str, upstream_left: bool,
