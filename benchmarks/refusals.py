@@ -98,6 +98,29 @@ CASES = {
                   {"large.toml": "#" * (2**20 + 1)}),
     "shock_p400": ("`shock-time --p 400 --delta0 0.01`",
                    ["shock-time", "--p", "400", "--delta0", "0.01"], {}),
+    # sizes a user names, bounded before anything of theirs is built
+    "phases": ("`phases = 1000000` (a scene with scores)", ["run", "phases.toml", "--dry-run"],
+               {"phases.toml": "[outputs]\nprofile_times = [10]\nscores = [\"l2\"]\n"
+                               "phases = 1000000\n[solvers.characteristics]\n"}),
+    "phases_2_70": ("`phases = 2**70`", ["run", "phases70.toml", "--dry-run"],
+                    {"phases70.toml": "[outputs]\nprofile_times = [10]\nscores = [\"l2\"]\n"
+                                      f"phases = {2**70}\n[solvers.characteristics]\n"}),
+    "late_ts": ('`profile_times = ["1e308 Ts"]`', ["run", "late_ts.toml", "--dry-run"],
+                {"late_ts.toml": "[outputs]\nprofile_times = [\"1e308 Ts\"]\n"}),
+    "late_float": ("`profile_times = [1e308]`", ["run", "late_float.toml", "--dry-run"],
+                   {"late_float.toml": "[outputs]\nprofile_times = [1e308]\n"}),
+    "sweep_phases": ('a sweep axis `"outputs.phases" = [1, 100000000]`',
+                     ["sweep", "sw_phases.toml", "--out", "o", "--dry-run"],
+                     {"sw_phases.toml": 'base = "fig3a"\n[axes]\n'
+                                        '"outputs.phases" = [1, 100000000]\n'}),
+    "sweep_range": ("a sweep axis `range = [0.0, 1e308], step = 1e-308`",
+                    ["sweep", "sw_range.toml", "--out", "o", "--dry-run"],
+                    {"sw_range.toml": 'base = "fig3a"\n[axes]\n"material.delta0" = '
+                                      '{ range = [0.0, 1e308], step = 1e-308 }\n'}),
+    "sweep_log": ("a log sweep axis `log = [1e-308, 1e308], num = 5`",
+                  ["sweep", "sw_log.toml", "--out", "o", "--dry-run"],
+                  {"sw_log.toml": 'base = "fig3a"\n[axes]\n"material.delta0" = '
+                                  '{ log = [1e-308, 1e308], num = 5 }\n'}),
     "shock_tiny_a": ("`shock-time --p 1.5 --delta0 0.01 --a 1e-200` (an answer: a large, "
                      "finite time)", ["shock-time", "--p", "1.5", "--delta0", "0.01", "--a",
                                       "1e-200"], {}),

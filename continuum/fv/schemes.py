@@ -182,7 +182,7 @@ class FiniteVolume(Solver):
             raise IncompleteRunError(
                 f"{self.name}: needs at least {least:.3g} steps to T = {float(times[-1]):.6g} "
                 f"(dt <= cfl dx / {slowest:.3g}, the slowest speed of the data's range), "
-                f"beyond the step budget `max_steps` = {self.max_steps}; raise `max_steps`, "
+                f"beyond the step budget max_steps = {self.max_steps}; raise `max_steps`, "
                 "shorten `times` or coarsen the grid")
 
 

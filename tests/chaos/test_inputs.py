@@ -312,7 +312,8 @@ def test_each_refusal_names_its_key_or_file():
              "base_zero": "/dev/zero", "base_urandom": "/dev/urandom",
              "base_fifo": "pipe2", "nesting": "deep.toml", "center": "[initial] center",
              "sites50": "[chain] sites = 50", "out_empty": "`--out`",
-             "not_utf8": "bad.toml", "too_large": "large.toml", "shock_p400": "`p` = 400"}
+             "not_utf8": "bad.toml", "too_large": "large.toml", "shock_p400": "`p` = 400",
+             **{name: words[0] for name, words in SIZES.items()}}
     assert set(named) == set(CASES) - {"shock_tiny_a"}  # that one is an answer
     import tempfile
     from pathlib import Path
@@ -404,3 +405,197 @@ def test_every_writer_holds_the_folder_lock(tmp_path, capsys, command):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and f"in use by process {os.getpid()}" in err[0], err
     assert seconds < 5.0 and not out.exists()
+
+
+# -- every size a user can name is bounded before anything of its size is built --------
+#: Inputs of ``benchmarks.refusals.CASES`` whose sizes once hung, grew to gigabytes or
+#: ended in an OverflowError (``phases = 1000000`` planned a million states before its
+#: cost was checked; a sweep over 1e8 phases reached 4.5 GiB) -> words of the one line.
+SIZES = {
+    "phases": ("[outputs] phases = 1000000", "allowed: an integer in [1, 64]"),
+    "phases_2_70": (f"[outputs] phases = {2**70}", "[1, 64]"),
+    "late_ts": ('[outputs] profile_times holds "1e+308 Ts"', "overflows a float"),
+    "late_float": ("[outputs] profile_times = [1e+308]", "[chain] sites = \"auto\""),
+    "sweep_phases": ("point 1", "[outputs] phases = 100000000", "[1, 64]"),
+    "sweep_range": ('"material.delta0" range = [0.0, 1e+308], step = 1e-308',
+                    "allowed: at most 100000"),
+    "sweep_log": ("point 3 (delta0=1e+154)", "[material] delta0 = 1e+154"),
+}
+
+
+#: Runs its arguments as a child and prints that child's peak RSS (KiB) last on stderr:
+#: RUSAGE_CHILDREN of this wrapper holds its one child only.
+_WRAP = ("import resource, subprocess, sys\n"
+         "code = subprocess.run(sys.argv[1:]).returncode\n"
+         "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)\n"
+         "sys.exit(code)\n")
+
+
+def _child(args, cwd) -> tuple[int, list[str], float, float]:
+    """The command line in a fresh process: exit code, stderr lines, seconds and its
+    own peak RSS in MiB."""
+    import subprocess
+    import sys
+
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    start = time.perf_counter()
+    child = subprocess.run([sys.executable, "-c", _WRAP, sys.executable, "-m", "compare.cli",
+                            *args], cwd=cwd, env=env, capture_output=True, text=True,
+                           timeout=60, check=False)
+    seconds = time.perf_counter() - start
+    *lines, rss = child.stderr.strip().splitlines()
+    return child.returncode, lines, seconds, int(rss) / 1024
+
+
+@pytest.mark.parametrize("name", list(SIZES))
+def test_a_size_past_any_budget_is_refused_in_one_line_fast_and_small(tmp_path, name):
+    """From the command line: exit code 2, one line naming the key and the value
+    written, in under 10 s (generous: 0.3 to 0.6 s measured on an idle machine, a few
+    seconds at a load of 10 on two cores) and under 100 MB of peak RSS (numpy's import
+    is 25 of them): nothing of the size is built."""
+    from benchmarks.refusals import CASES, prepare
+
+    _, args, files = CASES[name]
+    prepare(tmp_path, files)
+    code, lines, seconds, rss = _child(args, tmp_path)
+    assert code == 2 and len(lines) == 1, lines
+    assert lines[0].startswith(f"hertzshock: error: {args[1]}: "), lines[0]
+    for word in SIZES[name]:
+        assert word in lines[0], (word, lines[0])
+    assert "Traceback" not in lines[0] and "np.float64" not in lines[0]
+    assert seconds < 10.0, seconds
+    assert rss < 100, rss
+
+
+def _scene(text: str) -> Scene:
+    return Scene.from_toml(text, source="s.toml")
+
+
+def test_the_phases_runs_are_checked_against_the_budget_before_their_states():
+    """64 phases of a 2-million-bead chain hold 89 GiB of states and snapshots: refused
+    naming ``phases``, in well under a second, allocating nothing of that size."""
+    scene = _scene("[chain]\nsites = 2000000\n[outputs]\nprofile_times = [10, 20, 30]\n"
+                   "scores = [\"l2\"]\nphases = 64\n[solvers.characteristics]\n")
+    plan(_scene("[chain]\nsites = 300\n[outputs]\nprofile_times = [10]\nscores = [\"l2\"]\n"
+                "[solvers.characteristics]\n"))  # the imports, off the clock
+    tracemalloc.start()
+    start = time.perf_counter()
+    with pytest.raises(cost.BudgetError, match=r"driven by \[outputs\] phases = 64 \(") as info:
+        plan(scene)
+    seconds = time.perf_counter() - start
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert "\n" not in str(info.value) and "allowed: fewer phases" in str(info.value)
+    assert seconds < 1.0 and peak < 8 * 2**20, (seconds, peak)
+    four = plan(scene.replace(**{"outputs.phases": 4, "chain.sites": 2000}))
+    assert len(four.lattice_job.states) == 4  # what fits is planned as before
+
+
+@pytest.mark.parametrize(("text", "words"), [
+    ("[effects]\nmasses = [1e300]\n[outputs]\nprofile_times = [10]\n",
+     ("[effects] masses = [1e+300]", "dt = 1e+120", "allowed: masses up to about")),
+    ("[material]\np = 1\n[outputs]\nprofile_times = [\"1 Ts\"]\n",
+     ('[outputs] profile_times holds "1 Ts"', "at p = 1 the flux is linear",
+      "no shock time", "allowed: absolute lattice times")),
+    ("[outputs]\nprofile_times = [10]\nscores = [\"onset\"]\n"
+     "score_params = { onset = { base = \"x\" } }\n[solvers.characteristics]\n",
+     ("[outputs] score_params.onset.base = 'x' is not allowed", "allowed: one of l1, l2")),
+    ("[outputs]\nprofile_times = [10]\nscores = [\"onset\"]\n"
+     "score_params = { onset = { base = \"lead_speed\" } }\n[solvers.characteristics]\n",
+     ("score_params.onset.base = 'lead_speed'", "one record per run", "linf")),
+])
+def test_a_refusal_names_the_key_and_the_value_written(text, words):
+    """Never a key the user did not write (a resolved ``dt``), a numpy repr, or a
+    Python argument clash (``resolve() got multiple values for argument 'base'``)."""
+    with pytest.raises(SceneError) as info:
+        plan(_scene(text))
+    msg = str(info.value)
+    assert msg.startswith("s.toml: ") and "\n" not in msg, msg
+    for word in words:
+        assert word in msg, (word, msg)
+    assert "np.float64" not in msg and "resolve()" not in msg, msg
+
+
+def test_onset_refuses_a_base_that_is_not_a_per_time_score_when_built():
+    from compare.scores import Onset
+
+    for base, why in (("lead_speed", "one record per run"), ("x", "not a score")):
+        with pytest.raises(ValueError, match=rf"`base` must be a per-time score, got "
+                                             rf"'{base}' \({why}\); allowed: one of l1,"):
+            Onset(base=base)
+    assert Onset(base="l2").base.name == "l2"
+
+
+def test_a_byte_order_mark_is_dropped_from_scene_and_sweep_files(tmp_path):
+    """Editors write a UTF-8 BOM; TOML is UTF-8, so the mark is not part of the text."""
+    text = "[material]\np = 2.0\n[outputs]\nprofile_times = [1]\n"
+    (tmp_path / "plain.toml").write_text(text)
+    (tmp_path / "bom.toml").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    plain, marked = Scene.load(tmp_path / "plain.toml"), Scene.load(tmp_path / "bom.toml")
+    assert dataclasses_equal(plain, marked) and marked.p == 2.0
+    sweep = 'base = "bom.toml"\n[axes]\n"material.p" = [1.5, 2.5]\n'
+    (tmp_path / "sw.toml").write_bytes(b"\xef\xbb\xbf" + sweep.encode())
+    loaded = Sweep.load(tmp_path / "sw.toml")
+    assert loaded.axes == {"material.p": (1.5, 2.5)} and loaded.base.p == 2.0
+
+
+def dataclasses_equal(a: Scene, b: Scene) -> bool:
+    """Two scenes equal but for where they were read from."""
+    import dataclasses
+
+    return dataclasses.replace(a, source="") == dataclasses.replace(b, source="")
+
+
+def test_p_1_with_a_numerical_shock_time_carries_a_caveat():
+    """At p = 1 nothing breaks (the predicted time is infinite): a detector's time on
+    the chain is where its test first passed, not a shock, and the plan says so."""
+    pl = plan(_scene("[material]\np = 1\n[outputs]\nshock_time = true\n"
+                     "profile_times = [20]\n"))
+    assert pl.t_s == math.inf
+    assert any(c.startswith("p = 1: the flux is linear") and "not a shock" in c
+               for c in pl.caveats), pl.caveats
+    assert not any("p = 1" in c for c in plan(_scene(
+        "[outputs]\nshock_time = true\nprofile_times = [20]\n")).caveats)
+
+
+def test_align_names_an_argument_that_is_not_a_run_or_a_field():
+    from compare import align
+
+    with pytest.raises(TypeError, match=r"^`run` must be a lattice.LatticeRun \(with t, n, "
+                                        r"strain\), got NoneType None$"):
+        align(None, None, 1.0)
+    run = type("Run", (), {"t": np.zeros(1), "n": np.zeros(1), "strain": np.zeros((1, 1))})()
+    with pytest.raises(TypeError, match=r"^`field` must be a continuum.ContinuumField"):
+        align(run, 3, 1.0)
+
+
+@pytest.mark.parametrize(("manifest", "words"), [
+    ([], "holds [], not an object"),
+    ({"computed": "3"}, "`computed` = '3' is not allowed; allowed: an integer >= 0"),
+    ({"corrupt": [1]}, "`corrupt[0]` = 1 is not allowed"),
+    ({"source": ["x"]}, "`source` = ['x'] is not allowed; allowed: a string"),
+    ({"interrupted": 1}, "`interrupted` = 1 is not allowed; allowed: true or false"),
+    ({"seconds": -1.0}, "`seconds` = -1.0 is not allowed; allowed: a number >= 0"),
+])
+def test_a_sweep_manifest_of_the_wrong_shape_is_refused_naming_the_file_and_key(
+        manifest, words):
+    from compare.loading import LoadError
+    from compare.sweeps.summary import check_manifest
+
+    with pytest.raises(LoadError) as info:
+        check_manifest(manifest, "out/sweep.json")
+    msg = str(info.value)
+    assert msg.startswith("out/sweep.json: ") and words in msg and "\n" not in msg, msg
+
+
+def test_the_manifest_a_sweep_writes_passes_its_check(tmp_path):
+    import json
+
+    from compare.sweeps import run_sweep
+    from compare.sweeps.summary import check_manifest
+
+    sweep = Sweep.from_toml('base = "fig3a"\n[axes]\n"material.p" = [1.5]\n')
+    run_sweep(sweep, tmp_path / "out", workers=1)
+    path = tmp_path / "out" / "sweep.json"
+    manifest = json.loads(path.read_text())
+    assert check_manifest(manifest, path) is manifest and manifest["computed"] == 1

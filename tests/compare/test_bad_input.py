@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 
 from compare import cli as compare_cli
 from compare.cli import main
-from compare.scene import SCENE_SCHEMA, Scene, SceneError, _toml, names
+from compare.scene import MAX_PHASES, SCENE_SCHEMA, Scene, SceneError, _toml, names
 from continuum.solve import SOLVERS
 
 # Bounded and reproducible: the same examples on every machine and in CI.
@@ -185,8 +185,8 @@ def bad_value(table: str, key: str):
         return st.one_of(st.integers(max_value=0), floats(-1e6, 0.99), NOT_FINITE,
                          st.booleans(), st.text(max_size=3))
     if key == "phases":
-        return st.one_of(st.integers(max_value=0), floats(1, 8), NOT_FINITE,
-                         st.booleans(), st.text(max_size=3))
+        return st.one_of(st.integers(max_value=0), st.integers(MAX_PHASES + 1, 2**70),
+                         floats(1, 8), NOT_FINITE, st.booleans(), st.text(max_size=3))
     if key == "score_params":
         return st.one_of(st.integers(), st.text(max_size=3), st.lists(st.integers(), max_size=2),
                          st.sampled_from([{"nope": {}}, {"onset": {"tolerance": -1.0}},
@@ -349,9 +349,16 @@ def test_scene_bad_value_names_file_key_value_and_allowed(case):
         Scene.from_toml(dumps(data), source=SOURCE)
     msg = _check_error(info.value)
     where = f"[{table}] " if table else ""
-    assert f"{where}{key} = " in msg, msg
-    shown = repr(_roundtrip_float(value)) if isinstance(value, float) else repr(value)
-    assert shown in msg, (shown, msg)
+    if key == "score_params" and f"{where}{key}." in msg:  # one entry named: its value
+        path, _, rest = msg.split(f"{where}{key}.", 1)[1].partition(" = ")
+        leaf = value
+        for part in path.split("."):
+            leaf = leaf[part]
+        assert rest.startswith(repr(leaf)), (leaf, msg)
+    else:
+        assert f"{where}{key} = " in msg, msg
+        shown = repr(_roundtrip_float(value)) if isinstance(value, float) else repr(value)
+        assert shown in msg, (shown, msg)
     assert "allowed: " in msg and msg.split("allowed: ", 1)[1].strip(), msg
 
 
@@ -648,3 +655,21 @@ def test_scene_dataclass_fields_are_what_dumps_writes():
     # the fuzzing writer knows every table of the schema: a new table must be added here
     assert {f.name for f in dataclasses.fields(Scene)} == {
         "name", "description", "source", "solvers", *(t for t in SCENE_SCHEMA if t)}
+
+
+def test_scene_phases_are_bounded_and_a_byte_order_mark_is_dropped():
+    base = "[outputs]\nprofile_times = [1]\nphases = {}\n"
+    assert Scene.from_toml(base.format(MAX_PHASES)).outputs["phases"] == MAX_PHASES == 64
+    with pytest.raises(SceneError, match=r"^s.toml: \[outputs\] phases = 65 is not allowed; "
+                                         r"allowed: an integer in \[1, 64\]"):
+        Scene.from_toml(base.format(65), source="s.toml")
+    text = base.format(4)
+    assert Scene.from_toml("\ufeff" + text) == Scene.from_toml(text)
+
+
+def test_scene_messages_show_python_numbers_not_numpy_reprs():
+    import numpy as np
+
+    with pytest.raises(SceneError) as info:
+        Scene.from_dict({"material": {"p": np.float64(60.0)}}, source="s.toml")
+    assert "p = 60.0 is not allowed" in str(info.value) and "np." not in str(info.value)

@@ -188,7 +188,9 @@ def test_failing_point_is_recorded_and_the_others_finish(tmp_path):
     res = run_sweep(Sweep.from_toml(text), tmp_path, workers=1)
     rows = res.rows
     assert [r["status"] for r in rows] == ["error", "ok"] and res.failed == 1
-    assert rows[0]["error"].startswith("SceneError: time 0.5 Ts") and "inf" in rows[0]["error"]
+    assert rows[0]["error"].startswith("SceneError: ") and (
+        '[outputs] profile_times holds "0.5 Ts"' in rows[0]["error"]
+        and "at p = 1 the flux is linear" in rows[0]["error"])
     assert np.isfinite(rows[1]["predicted"])
     seen = []
     run_sweep(Sweep.from_toml(text), tmp_path, workers=1, on_record=seen.append)

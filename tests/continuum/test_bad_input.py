@@ -16,8 +16,10 @@ import pytest
 
 from continuum import (
     Flux,
+    IncompleteRunError,
     Sech,
     Step,
+    TooLargeError,
     characteristic_profile,
     get_solver,
     lax_oleinik,
@@ -165,6 +167,18 @@ BAD = [
          "cfl", "-1.0", r"0 < cfl"),
     _row(lambda: solve(FLUX, PULSE, GRID, [0.0, 1.0], method="muscl", limiter="none"),
          ValueError, "limiter", "'none'", r"'minmod'"),
+    # sizes: counted before anything is allocated (TooLargeError, a ValueError)
+    _row(lambda: Grid(x_min=0.0, x_max=1.0, cells=10**9), TooLargeError, "cells",
+         "1000000000", r"1 <= cells <= 134217728"),
+    _row(lambda: Grid(x_min=0.0, x_max=1.0, cells=10, max_memory=-1.0), ValueError,
+         "max_memory", "-1.0", r"0 < max_memory"),
+    _row(lambda: solve(FLUX, PULSE, GRID, np.arange(10.0**4), method="godunov",
+                       max_memory=2**20), TooLargeError, "times", "10000 times",
+         r"at most \d+ times on this grid"),
+    _row(lambda: solve(FLUX, PULSE, GRID, [0.0, 1e300], method="godunov"), IncompleteRunError,
+         "max_steps", "1000000", r"raise `max_steps`"),
+    _row(lambda: solve(FLUX, PULSE, GRID, [0.0, 1e300], method="muscl"), IncompleteRunError,
+         "max_steps", "1000000", r"raise `max_steps`"),
 ]
 
 
@@ -192,3 +206,29 @@ def test_bad_input_good_values_on_the_edges_still_pass():
     assert shock_time(FLUX, PULSE, theta=0.5).time > 0
     field = solve(FLUX, PULSE, GRID, [0.0, 1.0], method="godunov", cfl=1.0)
     assert field.strain.shape == (2, 40)
+
+
+def test_bad_input_sizes_are_refused_at_once_allocating_nothing():
+    """``Grid(cells=10**9)`` (30 GiB of its own arrays) and ``godunov`` to ``T = 1e300``
+    (about 1e300 steps) are refused before any work: in well under a second, the grid
+    without allocating its size; the cap is a keyword, and the grid's is the solve's."""
+    import time
+    import tracemalloc
+
+    tracemalloc.start()
+    start = time.perf_counter()
+    with pytest.raises(TooLargeError, match=r"`cells` = 1000000000 needs at least 29.8 GiB"):
+        Grid(x_min=0.0, x_max=1.0, cells=10**9)
+    assert tracemalloc.get_traced_memory()[1] < 2**20
+    tracemalloc.stop()
+    with pytest.raises(IncompleteRunError, match=r"godunov: needs at least .*e\+299 steps"):
+        solve(FLUX, PULSE, GRID, [0.0, 1e300], method="godunov")
+    assert time.perf_counter() - start < 5.0
+    big = Grid(x_min=0.0, x_max=1.0, cells=10**9, max_memory=64 * 2**30)  # geometry only
+    assert big.cells == 10**9 and big == Grid(x_min=0.0, x_max=1.0, cells=10**9,
+                                               max_memory=2**40)
+    small = Grid(x_min=-20.0, x_max=20.0, cells=40, max_memory=2**11)  # the solve's cap
+    with pytest.raises(TooLargeError, match=r"over `max_memory` = 2 KiB"):
+        solve(FLUX, PULSE, small, [0.0, 1.0], method="godunov")
+    assert solve(FLUX, PULSE, small, [0.0, 1.0], method="godunov",
+                 max_memory=2**20).strain.shape == (2, 40)

@@ -22,6 +22,7 @@ from lattice import (
     Linear,
     State,
     Toda,
+    TooLargeError,
     Verlet,
     Yoshida4,
     get_integrator,
@@ -171,6 +172,17 @@ BAD = [
     _row(lambda: simulate(CHAIN, REST, [1.0], record=NAN), ValueError, "record", "nan",
          r"finite"),
     _row(lambda: simulate(CHAIN, REST, [1.0], stop=3), TypeError, "stop", "3", r"callable"),
+    # sizes: counted and refused before anything of theirs is made (TooLargeError)
+    _row(lambda: simulate(CHAIN, REST, [10.0], record=1e-9), TooLargeError, "record", "1e-09",
+         r"record >= \S+ here, or a larger `max_memory`"),
+    _row(lambda: simulate(CHAIN, REST, [10.0], record=5e-324), TooLargeError, "record",
+         "5e-324", r"record >= \S+ here"),
+    _row(lambda: simulate(CHAIN, REST, [1e300], record=1.0), TooLargeError, "record", "1.0",
+         r"record >= \S+ here"),
+    _row(lambda: simulate(CHAIN, REST, np.linspace(0.0, 10.0, 10**6), max_memory=2**20),
+         TooLargeError, "times", "1000000 snapshot times", r"at most about \d+ times here"),
+    _row(lambda: simulate(CHAIN, REST, [1.0], max_memory=0.0), ValueError, "max_memory", "0.0",
+         r"max_memory > 0"),
 ]
 
 
@@ -201,3 +213,43 @@ def test_bad_input_good_values_still_pass():
     assert State.striker(CHAIN, velocity=0.1, bead=np.int64(7)).v[7] == 0.1
     run = simulate(CHAIN, REST, [0.0, 0.5], integrator="verlet", dt=0.05)
     assert run.strain.shape == (2, CHAIN.n_contacts)
+
+
+def test_a_run_too_large_is_refused_before_its_arrays_exist():
+    """Ten million snapshot times on a 100-bead chain (34 GiB at the end) and a record
+    every 1e-9 (17 TiB): refused in well under a second, allocating next to nothing
+    beyond the times given; what fits runs (a ``ValueError``: nothing ran)."""
+    import time
+    import tracemalloc
+
+    chain = Chain(law=Hertz(p=1.5), sites=100)
+    y = np.zeros(chain.n_contacts)
+    y[50] = 0.01
+    state = State.from_strain(chain, y)
+    many = np.linspace(0.0, 10.0, 10**7)  # 80 MB, the caller's
+    for kwargs, word in ((dict(times=many), "`times` holds 10000000"),
+                         (dict(times=[10.0], record=1e-9), "`record` = 1e-09")):
+        tracemalloc.start()
+        start = time.perf_counter()
+        with pytest.raises(TooLargeError, match=word) as info:
+            simulate(chain, state, **kwargs)
+        seconds = time.perf_counter() - start
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert isinstance(info.value, ValueError) and "\n" not in str(info.value)
+        assert seconds < 5.0, seconds
+        assert peak < 2 * many.nbytes, peak  # its checks' temporaries, not 34 GiB
+    run = simulate(chain, state, [10.0], record=1.0, max_memory=2**20)  # 11 rows fit 1 MiB
+    assert run.record_t.size == 11
+
+
+def test_the_progress_bar_counts_whole_time_units(capsys):
+    """Off a terminal tqdm prints ``n/total``: the total is whole units of lattice time
+    (``2501`` for an end at 2500.5), never a float like ``0/2500.5``."""
+    chain = Chain(law=Hertz(p=1.5), sites=20)
+    y = np.zeros(chain.n_contacts)
+    y[10] = 0.01
+    simulate(chain, State.from_strain(chain, y), [2500.5], progress=True)
+    err = capsys.readouterr().err
+    assert "/2501 " in err and "2500.5" not in err, err
+    assert not re.search(r"\d+\.\d+/", err) and not re.search(r"/\d+\.\d", err), err
