@@ -117,8 +117,8 @@ def _number(lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
 
 def _integer(lo):
     def check(v):
-        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-            raise ValueError(f"an integer >= {lo}")
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v < _INT_LIMIT:
+            raise ValueError(f"an integer >= {lo} (and < 2^63)")
         return int(v)
     return check
 
@@ -561,6 +561,7 @@ def _table(source, table, given, schema) -> dict:
         if key not in given:
             out[key] = default
             continue
+        _refuse_huge(source, f"{where}{key}", given[key])
         try:
             out[key] = check(given[key])
         except _SubkeyError as exc:
@@ -572,6 +573,29 @@ def _table(source, table, given, schema) -> dict:
             raise SceneError(f"{source}: {where}{key} = {shown(given[key])} is not allowed; "
                              f"allowed: {exc}") from None
     return out
+
+
+#: TOML's integers are 64-bit signed ones (tomllib reads larger ones, Python's ints).
+_INT_LIMIT = 2**63
+
+
+def _huge(value):
+    """The first integer of ``value`` (nested lists and tables too) outside 64 bits."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        return value if not -_INT_LIMIT <= value < _INT_LIMIT else None
+    items = value.values() if isinstance(value, dict) else (
+        value if isinstance(value, list | tuple) else ())
+    return next((h for h in map(_huge, items) if h is not None), None)
+
+
+def _refuse_huge(source, key: str, value) -> None:
+    """A :class:`SceneError` for an integer past 64 bits in ``value``: every size and
+    count of a scene is one, and past a float's range it would overflow on the way."""
+    if _huge(value) is not None:
+        text = shown(value)
+        text = text if len(text) <= 120 else f"{text[:56]} ... {text[-56:]}"
+        raise SceneError(f"{source}: {key} = {text} is not allowed; allowed: integers of 64 "
+                         "bits, -2^63 <= n < 2^63 (TOML's range)")
 
 
 def shown(value) -> str:
@@ -605,6 +629,8 @@ def _continuum_options(source, name, opts) -> dict:
     own = _table(source, f"solvers.{name}", {k: v for k, v in opts.items()
                                              if k in CONTINUUM_KEYS}, CONTINUUM_KEYS)
     method_opts = {k: v for k, v in opts.items() if k not in CONTINUUM_KEYS}
+    for key, value in method_opts.items():
+        _refuse_huge(source, f"[solvers.{name}] {key}", value)
     try:
         get_solver(name, **method_opts)
     except (TypeError, ValueError) as exc:

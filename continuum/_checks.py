@@ -23,7 +23,10 @@ __all__ = [
 def _real(name: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, Real | np.floating | np.integer):
         raise TypeError(f"`{name}` must be a real number, got {value!r} ({type(value).__name__})")
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:  # an integer past a float: as infinite, refused by the caller
+        return math.inf if value > 0 else -math.inf
 
 
 def finite(name: str, value: object) -> float:

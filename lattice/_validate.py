@@ -17,6 +17,9 @@ def finite(name: str, value: float) -> float:
         raise TypeError(f"`{name}` must be a real number, got {value!r}")
     try:
         x = float(value)
+    except OverflowError:  # an integer past a float
+        raise ValueError(f"`{name}` = {show(value)} is past a float's range; allowed: a "
+                         "finite real number") from None
     except (TypeError, ValueError):
         raise TypeError(f"`{name}` must be a real number, got {show(value)}") from None
     if not math.isfinite(x):
