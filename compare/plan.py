@@ -499,7 +499,7 @@ def _lattice_time(scene: Scene, t, t_s: float | None, reason: str | None) -> flo
     if t.in_ts and not (t_s is not None and math.isfinite(t_s) and t_s > 0):
         why = (f"at p = {scene.p:g} the flux is linear and the pulse never breaks, so there "
                "is no shock time" if scene.p == 1 else
-               f"the predicted shock time is {t_s!r}" + (f" ({reason})" if reason else ""))
+               f"the predicted shock time is {shown(t_s)}" + (f" ({reason})" if reason else ""))
         raise SceneError(f"{scene.source}: [outputs] profile_times holds {written}, a time "
                          f"in units of the predicted shock time Ts, but {why}; allowed: "
                          "absolute lattice times" + ("" if scene.p == 1 else
@@ -508,7 +508,7 @@ def _lattice_time(scene: Scene, t, t_s: float | None, reason: str | None) -> flo
     value = t.resolve(t_s)
     if not math.isfinite(value):
         raise _Unbounded(f"{scene.source}: [outputs] profile_times holds {written}, which "
-                         f"overflows a float in lattice time (t = {value!r}); allowed: times "
+                         f"overflows a float in lattice time (t = {shown(value)}); allowed: times "
                          "whose lattice time is a finite number")
     return value
 
@@ -533,7 +533,7 @@ def _frame(scene: Scene, t_s: float | None, speed: float, reason: str | None = N
     if numerical and (stop_at_shock or end == 0.0):
         if t_s is None or not math.isfinite(t_s):
             raise SceneError(f"{scene.source}: the numerical shock time needs a finite "
-                             f"predicted t_s to bound the search (got {t_s!r}); give "
+                             f"predicted t_s to bound the search (got {shown(t_s)}); give "
                              "profile_times to set the run's length")
         end = max(end, SHOCK_SEARCH_FACTOR * t_s)
     if lattice and end <= 0.0:

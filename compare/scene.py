@@ -197,7 +197,7 @@ class TimeSpec:
             return self.value
         if t_s is None or not math.isfinite(t_s) or t_s <= 0:
             raise SceneError(f"time {self} is in units of Ts, but the predicted shock time is "
-                             f"{t_s!r}; give absolute times (or theta for degenerate cases)")
+                             f"{shown(t_s)}; give absolute times (or theta for degenerate cases)")
         return self.value * t_s
 
     def __str__(self):
@@ -575,27 +575,31 @@ def _table(source, table, given, schema) -> dict:
     return out
 
 
-#: TOML's integers are 64-bit signed ones (tomllib reads larger ones, Python's ints).
+#: TOML's integers are 64-bit signed ones (tomllib reads larger ones, Python's ints):
+#: the integer keys of a scene (sites, cells, a bead, phases) stay below this.
 _INT_LIMIT = 2**63
+#: The integers a float can hold (``float(2**1024)`` overflows).
+_FLOAT_LIMIT = 2**1024
 
 
 def _huge(value):
-    """The first integer of ``value`` (nested lists and tables too) outside 64 bits."""
+    """The first integer of ``value`` (nested lists and tables too) past a float's range
+    (which every number check would meet as an ``OverflowError``)."""
     if isinstance(value, int) and not isinstance(value, bool):
-        return value if not -_INT_LIMIT <= value < _INT_LIMIT else None
+        return value if abs(value) >= _FLOAT_LIMIT else None
     items = value.values() if isinstance(value, dict) else (
         value if isinstance(value, list | tuple) else ())
     return next((h for h in map(_huge, items) if h is not None), None)
 
 
 def _refuse_huge(source, key: str, value) -> None:
-    """A :class:`SceneError` for an integer past 64 bits in ``value``: every size and
-    count of a scene is one, and past a float's range it would overflow on the way."""
+    """A :class:`SceneError` for an integer past a float's range in ``value``, named with
+    its key, before a number check meets it as an ``OverflowError``."""
     if _huge(value) is not None:
         text = shown(value)
         text = text if len(text) <= 120 else f"{text[:56]} ... {text[-56:]}"
-        raise SceneError(f"{source}: {key} = {text} is not allowed; allowed: integers of 64 "
-                         "bits, -2^63 <= n < 2^63 (TOML's range)")
+        raise SceneError(f"{source}: {key} = {text} is not allowed; allowed: numbers within "
+                         "a float's range (|x| < 1.8e308)")
 
 
 def shown(value) -> str:

@@ -413,8 +413,7 @@ def test_every_writer_holds_the_folder_lock(tmp_path, capsys, command):
 #: cost was checked; a sweep over 1e8 phases reached 4.5 GiB) -> words of the one line.
 SIZES = {
     "phases": ("[outputs] phases = 1000000", "allowed: an integer in [1, 64]"),
-    "phases_2_70": (f"[outputs] phases = {2**70} is not allowed",
-                    "allowed: integers of 64 bits"),
+    "phases_2_70": (f"[outputs] phases = {2**70} is not allowed", "[1, 64]"),
     "late_ts": ('[outputs] profile_times holds "1e+308 Ts"', "overflows a float"),
     "late_float": ("[outputs] profile_times = [1e+308]", "[chain] sites = \"auto\""),
     "sweep_phases": ("point 1", "[outputs] phases = 100000000", "[1, 64]"),
