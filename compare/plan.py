@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from .bridge import build_chain, contact_grid, continuum_flux, initial_profile, initial_state
-from .scene import MAX_DT, Scene, SceneError, shown
+from .scene import MAX_DT, MAX_PHASES, Scene, SceneError, shown
 
 __all__ = ["ContinuumJob", "LatticeJob", "Plan", "bound", "bound_plan", "plan"]
 
@@ -665,6 +665,9 @@ def plan(scene: Scene) -> Plan:
             skipped[method] = ((), "no [outputs] profile_times: nothing to compare")
     scores = tuple(out["scores"]) if continuum else ()
     phases = out["phases"] if scores and lattice else 1
+    if not (isinstance(phases, int) and 1 <= phases <= MAX_PHASES):  # a Scene built unchecked
+        raise SceneError(f"{scene.source}: [outputs] phases = {shown(phases)} is not allowed; "
+                         f"allowed: an integer in [1, {MAX_PHASES}]")
     shifts = tuple(k / phases for k in range(phases))
     fields = dict(prediction=needs_ts, t_s=t_s, degenerate=degenerate, reason=reason,
                   **frame, continuum=continuum, skipped=skipped, scores=scores,

@@ -599,3 +599,18 @@ def test_the_manifest_a_sweep_writes_passes_its_check(tmp_path):
     path = tmp_path / "out" / "sweep.json"
     manifest = json.loads(path.read_text())
     assert check_manifest(manifest, path) is manifest and manifest["computed"] == 1
+
+
+def test_a_scene_built_without_its_checks_is_still_bounded_in_phases():
+    """``dataclasses.replace`` skips the scene's checks: the planner refuses the phases
+    itself, before it makes a shift for each."""
+    import dataclasses
+
+    scene = _scene("[outputs]\nprofile_times = [10]\nscores = [\"l2\"]\n"
+                   "[solvers.characteristics]\n")
+    unchecked = dataclasses.replace(scene, outputs={**scene.outputs, "phases": 2**70})
+    start = time.perf_counter()
+    with pytest.raises(SceneError, match=rf"^s.toml: \[outputs\] phases = {2**70} is not "
+                                         r"allowed; allowed: an integer in \[1, 64\]$"):
+        plan(unchecked)
+    assert time.perf_counter() - start < 5.0
