@@ -253,7 +253,7 @@ from pathlib import Path
 from benchmarks.refusals import CASES, prepare
 tracemalloc.start()
 from compare.cli import main
-import compare.cost, compare.plan, lattice.stability  # what a refusal of a plan loads
+import compare.cost, compare.plan, compare.scores, lattice.stability  # what refusals load
 out = {"imports": tracemalloc.get_traced_memory()[1]}
 for name in sys.argv[2:]:
     what, args, files = CASES[name]
@@ -275,8 +275,9 @@ def test_the_refusals_import_no_numerical_library_and_allocate_little(tmp_path):
     one fresh process: exit code 2 and one line on stderr each; afterwards none of numba,
     scipy, xarray, matplotlib, clawpack, dask (nor the continuum, nor the compiled
     kernels) is in ``sys.modules``. Python allocates under 12 MB for the modules a
-    refusal needs (the command line, numpy, the planner, the lattice's step: 8.3 MB
-    measured) and under 2 MB for each refusal (1.4 MB at most measured)."""
+    refusal needs (the command line, numpy, the planner, the lattice's step, the
+    scores' names a scene with scores checks: 8.7 MB measured) and under 2 MB for each
+    refusal (1.4 MB at most measured)."""
     import json
     import subprocess
     import sys
