@@ -494,7 +494,8 @@ def test_the_phases_runs_are_checked_against_the_budget_before_their_states():
 
 @pytest.mark.parametrize(("text", "words"), [
     ("[effects]\nmasses = [1e300]\n[outputs]\nprofile_times = [10]\n",
-     ("[effects] masses = [1e+300]", "dt = 1e+120", "allowed: masses up to about")),
+     ("[effects] masses = [1e+300]", "is over the largest allowed (1000",
+      "allowed: masses up to about")),
     ("[material]\np = 1\n[outputs]\nprofile_times = [\"1 Ts\"]\n",
      ('[outputs] profile_times holds "1 Ts"', "at p = 1 the flux is linear",
       "no shock time", "allowed: absolute lattice times")),
