@@ -83,6 +83,9 @@ def _load_sweep(folder: Path, real: Path | None = None):
         raise
     except (OSError, json.JSONDecodeError) as exc:
         raise LoadError(f"{real / 'sweep.json'}: cannot be read ({exc})") from None
+    from .sweeps.summary import check_manifest
+
+    manifest = check_manifest(manifest, real / "sweep.json")
     text = (folder / "sweep.toml").read_text(encoding="utf-8")
     origin = Path(str(manifest.get("source", "")))
     try:  # a relative `base` file is found beside the sweep file that was run

@@ -22,8 +22,9 @@ from pathlib import Path
 
 from ._checks import parse_size
 
-__all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "SCENE_SCHEMA", "Scene", "SceneError", "TimeSpec",
-           "builtin_scenes", "names", "parse_toml", "read_input"]
+__all__ = ["MAX_DT", "MAX_FILE_BYTES", "MAX_NESTING", "MAX_PHASES", "SCENE_SCHEMA", "Scene",
+           "SceneError", "TimeSpec", "builtin_scenes", "names", "parse_toml", "read_input",
+           "shown"]
 
 #: Largest scene or sweep file read, in bytes (the built-in scenes are about 1 KB).
 MAX_FILE_BYTES = 1 << 20
@@ -78,7 +79,10 @@ _SKIP = re.compile(r'"""[\s\S]*?"""|\'\'\'[\s\S]*?\'\'\'|"(?:\\.|[^"\\\n])*"|\'[
 
 def parse_toml(text: str, source: str) -> dict:
     """``tomllib.loads`` with the nesting of arrays and inline tables bounded
-    (:data:`MAX_NESTING`): a :class:`SceneError` naming ``source``, never a RecursionError."""
+    (:data:`MAX_NESTING`): a :class:`SceneError` naming ``source``, never a RecursionError.
+    A UTF-8 byte order mark at the start (which some editors write) is dropped: TOML
+    text is UTF-8, and the mark is not part of it."""
+    text = text.removeprefix("\ufeff")
     depth = deepest = 0
     for ch in re.sub(r"[^\[\]{}]", "", _SKIP.sub("", text)):
         depth = depth + 1 if ch in "[{" else depth - 1
@@ -113,8 +117,8 @@ def _number(lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
 
 def _integer(lo):
     def check(v):
-        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-            raise ValueError(f"an integer >= {lo}")
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v < _INT_LIMIT:
+            raise ValueError(f"an integer >= {lo} (and < 2^63)")
         return int(v)
     return check
 
@@ -193,7 +197,7 @@ class TimeSpec:
             return self.value
         if t_s is None or not math.isfinite(t_s) or t_s <= 0:
             raise SceneError(f"time {self} is in units of Ts, but the predicted shock time is "
-                             f"{t_s!r}; give absolute times (or theta for degenerate cases)")
+                             f"{shown(t_s)}; give absolute times (or theta for degenerate cases)")
         return self.value * t_s
 
     def __str__(self):
@@ -230,9 +234,27 @@ def _score_params(v):
         try:
             get_score(name, **params)
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"parameters of a score in [outputs] scores: {name}: "
-                             f"{' '.join(str(exc).split())}") from None
+            msg = " ".join(str(exc).split())
+            named = re.search(r"`(\w+)`", msg)
+            unknown = re.search(r"no parameter\(s\) \['([^']*)'", msg)
+            if named and named.group(1) in params:  # the parameter at fault
+                raise _SubkeyError(f"{name}.{named.group(1)}", params[named.group(1)],
+                                   msg) from None
+            if unknown:
+                raise _SubkeyError(f"{name}.{unknown.group(1)}", params[unknown.group(1)],
+                                   msg) from None
+            raise _SubkeyError(name, params, msg) from None
     return {name: dict(params) for name, params in v.items()}
+
+
+class _SubkeyError(ValueError):
+    """A value check's refusal of one entry inside a table-valued key (``score_params =
+    { onset = { base = "x" } }``): the entry's dotted path below the key, its value and
+    what is allowed, for :func:`_table` to word as ``key.path = value``."""
+
+    def __init__(self, path: str, value, allowed: str):
+        super().__init__(allowed)
+        self.path, self.value = path, value
 
 
 def _striker(v):
@@ -264,6 +286,14 @@ def _size(v):
                          '"500 MB"') from None
 
 
+def _phases(v):
+    if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= MAX_PHASES:
+        raise ValueError(f"an integer in [1, {MAX_PHASES}] (sub-bead shifts of the pulse; "
+                         "4 is the default, 16 already gives the spread within a few per "
+                         "cent)")
+    return int(v)
+
+
 def _steps(v):
     if isinstance(v, bool) or not isinstance(v, int | float) or not (
             math.isfinite(v) and v >= 1):
@@ -274,6 +304,11 @@ def _steps(v):
 #: default (docs/scores.md: the spread of 4 phases is within a few per cent of that of
 #: 16, at 4 times the lattice cost of the scored times).
 PHASES = 4
+#: Most sub-bead phases a scene may ask for: each is one more lattice run to the scored
+#: times, held in memory at once, and the spread of 16 is within a few per cent of the
+#: finest measured (docs/scores.md), so 64 (shifts of 1/64 bead) is more than any
+#: statistic of the spread needs.
+MAX_PHASES = 64
 
 
 #: table -> key -> (check, default).  The one description of a scene file.
@@ -301,13 +336,15 @@ SCENE_SCHEMA: dict[str, dict[str, tuple]] = {
                 "theta": (_optional(_number(0, 1, lo_open=True, hi_open=True)), None),
                 "scores": (_names("scores"), ()),
                 "score_params": (_optional(_score_params), None),
-                "phases": (_integer(1), PHASES)},
+                "phases": (_phases, PHASES)},
     # budgets checked before running (compare.cost; defaults there): bytes or "4 GiB"
     "limits": {"max_memory": (_optional(_size), None),
                "max_steps": (_optional(_steps), None)},
 }
+#: The largest lattice step a scene holds (``[solvers.lattice] dt``, given or resolved).
+MAX_DT = 1e3
 LATTICE_SOLVER = {"integrator": (_string, "auto"),
-                  "dt": (_optional(_number(0, 1e3, lo_open=True)), None)}
+                  "dt": (_optional(_number(0, MAX_DT, lo_open=True)), None)}
 #: Scene-level keys of a [solvers.<method>] table; the rest are the method's own options.
 #: cells_per_site defaults to 1 for the exact methods (their cell centres sit on the
 #: contacts X = eps n: point values, no interpolation) and to 4 for time-stepping ones.
@@ -524,12 +561,62 @@ def _table(source, table, given, schema) -> dict:
         if key not in given:
             out[key] = default
             continue
+        _refuse_huge(source, f"{where}{key}", given[key])
         try:
             out[key] = check(given[key])
+        except _SubkeyError as exc:
+            why, _, allowed = str(exc).rpartition("; allowed: ")
+            why = f": {why}" if why else ""
+            raise SceneError(f"{source}: {where}{key}.{exc.path} = {shown(exc.value)} is not "
+                             f"allowed{why}; allowed: {allowed}") from None
         except ValueError as exc:
-            raise SceneError(f"{source}: {where}{key} = {given[key]!r} is not allowed; "
+            raise SceneError(f"{source}: {where}{key} = {shown(given[key])} is not allowed; "
                              f"allowed: {exc}") from None
     return out
+
+
+#: TOML's integers are 64-bit signed ones (tomllib reads larger ones, Python's ints):
+#: the integer keys of a scene (sites, cells, a bead, phases) stay below this.
+_INT_LIMIT = 2**63
+#: The integers a float can hold (``float(2**1024)`` overflows).
+_FLOAT_LIMIT = 2**1024
+
+
+def _huge(value):
+    """The first integer of ``value`` (nested lists and tables too) past a float's range
+    (which every number check would meet as an ``OverflowError``)."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        return value if abs(value) >= _FLOAT_LIMIT else None
+    items = value.values() if isinstance(value, dict) else (
+        value if isinstance(value, list | tuple) else ())
+    return next((h for h in map(_huge, items) if h is not None), None)
+
+
+def _refuse_huge(source, key: str, value) -> None:
+    """A :class:`SceneError` for an integer past a float's range in ``value``, named with
+    its key, before a number check meets it as an ``OverflowError``."""
+    if _huge(value) is not None:
+        text = shown(value)
+        text = text if len(text) <= 120 else f"{text[:56]} ... {text[-56:]}"
+        raise SceneError(f"{source}: {key} = {text} is not allowed; allowed: numbers within "
+                         "a float's range (|x| < 1.8e308)")
+
+
+def shown(value) -> str:
+    """``repr(value)`` with numpy's numbers as Python's (``1e+120``, never
+    ``np.float64(1e+120)``), inside lists, tuples and tables too: how a message shows
+    a value."""
+    return repr(_plain(value))
+
+
+def _plain(value):
+    if type(value).__module__ == "numpy" and hasattr(value, "tolist"):
+        return value.tolist()
+    if isinstance(value, list | tuple):
+        return type(value)(_plain(x) for x in value)
+    if isinstance(value, dict):
+        return {k: _plain(x) for k, x in value.items()}
+    return value
 
 
 def _check_integrator(source, name):
@@ -546,6 +633,8 @@ def _continuum_options(source, name, opts) -> dict:
     own = _table(source, f"solvers.{name}", {k: v for k, v in opts.items()
                                              if k in CONTINUUM_KEYS}, CONTINUUM_KEYS)
     method_opts = {k: v for k, v in opts.items() if k not in CONTINUUM_KEYS}
+    for key, value in method_opts.items():
+        _refuse_huge(source, f"[solvers.{name}] {key}", value)
     try:
         get_solver(name, **method_opts)
     except (TypeError, ValueError) as exc:

@@ -396,3 +396,17 @@ def test_bench_refuses_to_overwrite_a_users_file_before_running(tmp_path, capsys
     out.write_text('{"rows": [], "summary": "", "machine": {}}')
     with pytest.raises(_io.FolderNotOurs, match="bench-lattice.jsonl"):
         bench.check_outputs(out, force=False)
+
+
+@pytest.mark.parametrize("manifest", ["[]", '{"computed": "many"}'])
+def test_plot_of_a_sweep_folder_with_a_bad_sweep_json_is_one_line(tmp_path, capsys, manifest):
+    (tmp_path / "base.toml").write_text('[outputs]\nshock_time = "predicted"\n')
+    sweep = tmp_path / "sw.toml"
+    sweep.write_text('name = "sw"\nbase = "base.toml"\n[axes]\n"material.p" = [1.5, 2.0]\n')
+    out = tmp_path / "out"
+    assert main(["sweep", str(sweep), "--out", str(out), "--workers", "1", "-q"]) == 0
+    (out / "sweep.json").write_text(manifest)
+    capsys.readouterr()
+    assert main(["plot", str(out), "--out", str(tmp_path / "again")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "sweep.json" in err[0] and "Traceback" not in err[0]
