@@ -86,9 +86,8 @@ def exponent_rows(point: AtlasPoint, factors=(1, 2, 4)) -> list[dict]:
     asymptote fitted over ``[f T_0 / 2, f T_0]`` with ``q = 1`` and ``q = 1/2``: rows
     ``{"p", "ratio", "T", "last", "q1", "q1_stderr", "q_half", "q_half_stderr",
     "best_q"}`` (``best_q`` over ``[T_max / 10, T_max]``, on the longest row)."""
-    from lattice import simulate
-
     from compare.atlas import point_setup
+    from lattice import simulate
 
     data, _, base, *_ = point_setup(point)
     longest = max(factors)
