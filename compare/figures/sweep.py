@@ -2,8 +2,11 @@
 
 :func:`shock_time_vs` is the one plotter of ``shock_time_vs_<axis>.png``, for the
 paper's Figs 3-4 in ``hertzshock reproduce`` and for every :mod:`compare.sweeps`
-summary: numerical (black squares) and predicted (red circles) shock time against
-``axis``, one panel per value of the other parameters.  :func:`scores_vs` draws the
+summary: each detector's numerical shock time (the paper's criterion as black squares,
+``hump`` as blue diamonds) and the predicted one (red circles) against ``axis``, one
+panel per value of the other parameters; a point where a series is undefined (a detector
+that never tripped, a failed run) is an open triangle on the panel's top edge, counted
+in the legend and the caption, never dropped.  :func:`scores_vs` draws the
 scores of a sweep against an axis, each per-time score selected by its *profile-time
 index* (the k-th of the scene's profile times), so a sweep whose profile times are
 written in units of the predicted ``T_s`` (``"2 Ts"``) shows every point, each at its
@@ -46,6 +49,12 @@ def _panel_title(panels: Sequence[str], values: tuple) -> str:
                      for c, v in zip(panels, values, strict=True))
 
 
+def _plain_title(panels: Sequence[str], values: tuple) -> str:
+    """A panel's values in plain text (captions): ``"p = 0.5"``."""
+    return ", ".join(f"{c} = {v:g}" if isinstance(v, float) else f"{c} = {v}"
+                     for c, v in zip(panels, values, strict=True))
+
+
 def _grid(n: int, width: float = 4.2, height: float = 3.8):
     cols = min(COLUMNS, max(n, 1))
     rows = math.ceil(max(n, 1) / cols)
@@ -56,6 +65,71 @@ def _grid(n: int, width: float = 4.2, height: float = 3.8):
     return fig, axes
 
 
+#: The drawn style of each detector's numerical shock times (``numerical_<name>``
+#: columns): the paper's criterion is the reproduced series, black squares as in the
+#: paper; others after it.
+DETECTOR_STYLES = {
+    "paper": dict(marker="s", color="k", label="numerical, the paper's criterion"),
+    "hump": dict(marker="D", color="tab:blue", label="numerical, hump detector"),
+}
+#: Markers and colours of further detectors, in order.
+OTHER_STYLES = (("v", "tab:green"), ("P", "tab:purple"), ("X", "tab:brown"))
+PREDICTED_STYLE = dict(marker="o", color="tab:red", label="predicted")
+#: Marker of a point where a series is undefined: open, on the panel's top edge.
+UNDEFINED_MARKER = "^"
+#: Height (axes fraction) of the first series' undefined markers; each next one lower.
+UNDEFINED_Y, UNDEFINED_STEP = 0.97, 0.045
+_MARKER_WORDS = {"s": "squares", "D": "diamonds", "o": "circles", "v": "down triangles",
+                 "P": "pluses", "X": "crosses"}
+_COLOR_WORDS = {"k": "black", "tab:blue": "blue", "tab:red": "red", "tab:green": "green",
+                "tab:purple": "purple", "tab:brown": "brown"}
+
+
+def _detectors(rows: Sequence[dict]) -> list[str]:
+    """The detectors with a ``numerical_<name>`` column, the paper's criterion first."""
+    names = [k[len("numerical_"):] for k in dict.fromkeys(k for r in rows for k in r)
+             if k.startswith("numerical_")]
+    return sorted(names, key=lambda name: name != "paper")
+
+
+def _series(rows: Sequence[dict]) -> list[tuple[str, dict]]:
+    """(column, style with its ``label``) of each series a shock-time figure may draw:
+    one per detector column then ``predicted``; rows with a single ``numerical``
+    column (no detector named) draw it as black squares."""
+    names = _detectors(rows)
+    if not names:
+        return [("numerical", dict(marker="s", color="k", label="numerical")),
+                ("predicted", PREDICTED_STYLE)]
+    out, others = [], iter(OTHER_STYLES * (1 + len(names) // len(OTHER_STYLES)))
+    for name in names:
+        style = DETECTOR_STYLES.get(name)
+        if style is None:
+            marker, color = next(others)
+            style = dict(marker=marker, color=color, label=f"numerical, {name} detector")
+        out.append((f"numerical_{name}", style))
+    return [*out, ("predicted", PREDICTED_STYLE)]
+
+
+def _groups(rows: Sequence[dict], axis: str, log, panels: tuple):
+    """(panel keys drawn, key -> rows sorted along ``axis``, rows left off a log axis,
+    panels left out beyond :data:`MAX_PANELS`)."""
+    groups: dict = {}
+    off = []
+    for r in rows:
+        if log and not as_float(r[axis]) > 0:
+            off.append(r)
+            continue
+        groups.setdefault(tuple(r.get(c) for c in panels), []).append(r)
+    keys = sorted(groups, key=lambda k: tuple(as_float(v) for v in k))
+    return (keys[:MAX_PANELS], {k: sorted(groups[k], key=lambda r: as_float(r[axis]))
+                                for k in keys}, off, len(keys) - len(keys[:MAX_PANELS]))
+
+
+def _default_panels(rows: Sequence[dict], axis: str) -> tuple:
+    other = {"p": "delta0", "delta0": "p"}.get(axis)
+    return (other,) if other is not None and all(other in r for r in rows) else ()
+
+
 def shock_time_vs(table: Sequence[dict], axis: str, log: bool | None = False,
                   panels: Sequence[str] | None = None, title: str | None = None) -> Figure:
     """Numerical and predicted shock time against ``axis`` (the paper's Figs 3-4).
@@ -63,8 +137,10 @@ def shock_time_vs(table: Sequence[dict], axis: str, log: bool | None = False,
     Parameters
     ----------
     table : sequence of dict
-        Rows with ``axis``, ``"predicted"`` and ``"numerical"`` (lattice times; NaN or
-        None where missing: a failed point keeps its predicted time).
+        Rows with ``axis``, ``"predicted"`` and each detector's numerical time as
+        ``"numerical_<detector>"`` (lattice times; NaN or None where undefined: the
+        detector did not trip, or the point failed and kept only its predicted time).
+        Rows without a detector column may give one ``"numerical"`` instead.
     axis : str
         The horizontal variable, a key of every row (``"p"``, ``"delta0"``, ...).
     log : bool or None
@@ -79,8 +155,12 @@ def shock_time_vs(table: Sequence[dict], axis: str, log: bool | None = False,
     Returns
     -------
     matplotlib.figure.Figure
-        One axes per panel (at most :data:`MAX_PANELS`), each with two lines:
-        numerical (black squares) and predicted (red circles).
+        One axes per panel (at most :data:`MAX_PANELS`), each with one line per series
+        that has a value somewhere in the table: the paper's criterion (black squares,
+        "numerical, the paper's criterion"), every other detector (``hump``: blue
+        diamonds), predicted (red circles); then, per series undefined at some of the
+        panel's points, those points as open triangles on the panel's top edge,
+        labelled ``"<series>: undefined at k of n"``.
     """
     rows = list(table)
     if not rows:
@@ -88,41 +168,52 @@ def shock_time_vs(table: Sequence[dict], axis: str, log: bool | None = False,
     if not all(axis in r for r in rows):
         raise ValueError(f"`axis` must be a column of every row (e.g. 'p' or 'delta0'), "
                          f"got {axis!r}; columns: {sorted(rows[0])}")
-    if panels is None:
-        other = {"p": "delta0", "delta0": "p"}.get(axis)
-        panels = (other,) if other is not None and all(other in r for r in rows) else ()
-    panels = tuple(panels)
-    groups: dict = {}
-    for r in rows:
-        if log and not as_float(r[axis]) > 0:
-            continue
-        groups.setdefault(tuple(r.get(c) for c in panels), []).append(r)
-    keys = sorted(groups, key=lambda k: tuple(as_float(v) for v in k))[:MAX_PANELS]
+    panels = tuple(_default_panels(rows, axis) if panels is None else panels)
+    keys, groups, _, _ = _groups(rows, axis, log, panels)
     if not keys:
         raise ValueError(f"`table` has no row to draw against {axis!r}")
+    series = [(col, style) for col, style in _series(rows)
+              if any(math.isfinite(as_float(r.get(col))) for k in keys for r in groups[k])]
     fig, axes = _grid(len(keys))
     for ax, key in zip(axes, keys, strict=False):
-        group = sorted(groups[key], key=lambda r: as_float(r[axis]))
+        group = groups[key]
         x = np.array([as_float(r[axis]) for r in group])
         ys = []
-        for col, style in (("numerical", dict(marker="s", color="k")),
-                           ("predicted", dict(marker="o", color="tab:red"))):
+        for col, style in series:
             y = np.array([as_float(r.get(col)) for r in group])
-            if not np.isfinite(y).any():
-                continue  # nothing to draw: no line, no legend entry
             ys += list(y)
-            ax.plot(x, y, ls="none", mfc="none", ms=7, mew=1.5, label=col, **style)
+            ax.plot(x, y, ls="none", mfc="none", ms=7, mew=1.5, **style)
+        for i, (col, style) in enumerate(series):
+            _undefined_marks(ax, x, [as_float(r.get(col)) for r in group], style, i)
         if log or (log is None and _wide(x)):
             ax.set_xscale("log")
         if log or (log is None and _wide(ys)):
             ax.set_yscale("log")
         ax.set(xlabel=_name(axis), ylabel="shock time $t_s$ (lattice)",
                title=_panel_title(panels, key) if panels else "")
-        if ax.lines:
-            ax.legend(fontsize=8)
+        if ax.lines:  # below the panel: never over a point
+            ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     if title:
         fig.suptitle(title, fontsize=10)
     return fig
+
+
+def _short(style: dict) -> str:
+    """A series' short name: ``"paper's criterion"``, ``"hump"``, ``"predicted"``."""
+    label = style["label"]
+    return label.removeprefix("numerical, ").removesuffix(" detector").replace(
+        "the paper's", "paper's")
+
+
+def _undefined_marks(ax, x, y, style: dict, index: int) -> None:
+    """The points where a series is undefined: open triangles on the top edge."""
+    bad = ~np.isfinite(np.asarray(y, dtype=float))
+    if not bad.any():
+        return
+    ax.plot(x[bad], np.full(int(bad.sum()), UNDEFINED_Y - index * UNDEFINED_STEP),
+            transform=ax.get_xaxis_transform(), clip_on=False, ls="none",
+            marker=UNDEFINED_MARKER, mfc="none", mec=style["color"], ms=7, mew=1.2,
+            label=f"{_short(style)}: undefined at {int(bad.sum())} of {bad.size}")
 
 
 def _index_label(group: Sequence[dict]) -> str:
@@ -229,12 +320,15 @@ def _lines(rows, axis) -> dict:
 
 
 def _sweep_rows(table: Sequence[dict], axis: str, log: bool) -> list[dict]:
-    """The rows of the sweeps along ``axis`` (rows grouped by ``"figure"`` when given)."""
+    """The rows of the sweeps along ``axis`` (rows grouped by ``"figure"`` when given):
+    the groups with more than one value of ``axis`` (positive ones on a log axis), all
+    their rows (the plotter leaves the non-positive ones off a log axis and the caption
+    counts them)."""
     groups: dict = {}
     for row in table:
-        if not log or float(row[axis]) > 0:
-            groups.setdefault(row.get("figure"), []).append(row)
-    return [r for rows in groups.values() if len({float(r[axis]) for r in rows}) > 1
+        groups.setdefault(row.get("figure"), []).append(row)
+    return [r for rows in groups.values()
+            if len({float(r[axis]) for r in rows if not log or float(r[axis]) > 0}) > 1
             for r in rows]
 
 
@@ -248,17 +342,121 @@ def sweep_figures(table: Sequence[dict]) -> dict[str, tuple[Figure, str]]:
         rows = _sweep_rows(table, axis, log)
         if rows:
             fig = family.shock_time_vs(rows, axis, log=log)
-            out[f"shock_time_vs_{axis}"] = (fig, _shock_caption(fig, axis))
+            out[f"shock_time_vs_{axis}"] = (fig, _shock_caption(fig, axis, rows, log))
     return out
 
 
-def _shock_caption(fig, axis: str) -> str:
+def _words(style: dict) -> str:
+    """``"black squares"``: how a series is drawn, in words."""
+    return (f"{_COLOR_WORDS.get(style['color'], style['color'])} "
+            f"{_MARKER_WORDS.get(style['marker'], 'markers')}")
+
+
+def _meaning(col: str, rows: Sequence[dict]) -> str:
+    """What a series measures, with the detector's parameters (its defaults, which
+    every scene's run uses; the check interval is the rows' ``resolution``)."""
+    if col == "predicted":
+        return ("T_s = -1 / min phi(Y0)', when the characteristics first cross (the "
+                "continuum's gradient catastrophe)")
+    name = col.removeprefix("numerical_")
+    from ..detect import DETECTORS, get_detector
+
+    if name not in DETECTORS:
+        return f"the first time the `{name}` detector tripped"
+    d = get_detector(name).describe()
+    if name == "paper":
+        return (f"the first time the differences of adjacent strains y_(n+1) - y_n "
+                f"larger than {d['tol']:g} max|y| change sign {d['min_changes']} or more "
+                "times anywhere along the chain (the first slope reversal anywhere, "
+                "small ripples ahead of and behind the pulse included)")
+    if name == "hump":
+        return (f"the same count over the differences inside the main hump "
+                f"y > {d['theta']:g} max y only (a slope reversal of the pulse itself, "
+                "which needs a dispersive oscillation deep enough to reverse its slope)")
+    return f"the first time the `{name}` detector tripped ({_params_words(d)})"
+
+
+def _params_words(d: dict) -> str:
+    return ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}"
+                     for k, v in d.items() if k != "detector")
+
+
+def _where(xs: Sequence[float], all_x: Sequence[float], axis: str) -> str:
+    """The undefined points' positions: ``"delta0 <= 0.0003"`` when they are the
+    smallest values, ``">="`` the largest, else listed."""
+    xs, all_x = sorted(xs), sorted(all_x)
+    name = axis
+    if xs == all_x[:len(xs)] and len(xs) < len(all_x):
+        return f"{name} <= {xs[-1]:g}"
+    if xs == all_x[len(all_x) - len(xs):] and len(xs) < len(all_x):
+        return f"{name} >= {xs[0]:g}"
+    return f"{name} = " + ", ".join(f"{x:g}" for x in xs)
+
+
+def _undefined_note(col: str, style: dict, keys, groups, axis: str, panels) -> str:
+    """``"hump at 2 of 12 points (p = 0.5: delta0 <= 0.0003), where it did not trip
+    within the run"``, or "" when the series is defined everywhere."""
+    places, bad, total, failed = [], 0, 0, 0
+    for key in keys:
+        group = groups[key]
+        total += len(group)
+        out = [r for r in group if not math.isfinite(as_float(r.get(col)))]
+        if not out:
+            continue
+        bad += len(out)
+        failed += sum(r.get("status", "ok") != "ok" for r in out)
+        where = _where([as_float(r[axis]) for r in out],
+                       [as_float(r[axis]) for r in group], axis)
+        places.append(f"{_plain_title(panels, key)}: {where}" if panels else where)
+    if not bad:
+        return ""
+    why = ("no prediction" if col == "predicted" else "it did not trip within the run")
+    if failed:
+        why = (f"{failed} failed run(s)" if failed == bad else
+               f"{failed} failed run(s), elsewhere {why}")
+    return f"{_short(style)} at {bad} of {total} points ({'; '.join(places)}): {why}"
+
+
+def _shock_caption(fig, axis: str, rows: Sequence[dict] = (), log=False,
+                   panels: Sequence[str] | None = None) -> str:
+    """The caption of a :func:`shock_time_vs` figure: what each drawn series is and
+    measures (read off the figure's legends), the points where one is undefined (from
+    ``rows``, drawn by the same rules), the rows left off a log axis."""
     labels = {x for ax in fig.axes if ax.get_visible()
               for x in ax.get_legend_handles_labels()[1]}
-    drawn = [what for key, what in (("numerical", "numerical (black squares)"),
-                                    ("predicted", "predicted (red circles)"))
-             if key in labels]
-    return f"shock time against {axis}: {' and '.join(drawn)}"
+    rows = list(rows)
+    if not _detectors(rows):
+        drawn = [what for key, what in (("numerical", "numerical (black squares)"),
+                                        ("predicted", "predicted (red circles)"))
+                 if key in labels]
+        return f"shock time against {axis}: {' and '.join(drawn)}"
+    panels = tuple(_default_panels(rows, axis) if panels is None else panels)
+    keys, groups, off, beyond = _groups(rows, axis, log, panels)
+    split = f", one panel per {', '.join(panels)}" if panels else ""
+    parts, missing, notes = [], [], []
+    for col, style in _series(rows):
+        if style["label"] not in labels:
+            missing.append(_short(style))
+            continue
+        parts.append(f"{_words(style).capitalize()} ({style['label']}): "
+                     f"{_meaning(col, rows)}.")
+        note = _undefined_note(col, style, keys, groups, axis, panels)
+        if note:
+            notes.append(note)
+    res = {as_float(r.get("resolution")) for r in rows}
+    every = (f", the detectors checked every {res.pop():g}" if len(res) == 1
+             and all(math.isfinite(x) for x in res) else "")
+    text = [f"Shock time against {axis}{split}.", *parts,
+            f"All times in lattice units{every}."]
+    if notes:
+        text.append("Undefined (open triangles on the top edge): " + "; ".join(notes) + ".")
+    if missing:
+        text.append(f"No value at any point (not drawn): {', '.join(missing)}.")
+    if off:
+        text.append(f"{len(off)} point(s) with {axis} <= 0 left off the log axis.")
+    if beyond:
+        text.append(f"{beyond} further panel(s) beyond {MAX_PANELS} not drawn.")
+    return " ".join(text)
 
 
 def summary_figures(rows: Sequence[dict], srows: Sequence[dict],
@@ -273,12 +471,12 @@ def summary_figures(rows: Sequence[dict], srows: Sequence[dict],
                                       for v in values):
             continue
         others = [c for c in axis_columns if c != col]
-        drawable = [r for r in rows if "predicted" in r and (
-            math.isfinite(as_float(r.get("predicted")))
-            or math.isfinite(as_float(r.get("numerical"))))]
+        drawable = [r for r in rows if "predicted" in r and any(
+            math.isfinite(as_float(r.get(c))) for c, _ in _series(rows))]
         if drawable:
             fig = shock_time_vs(drawable, col, log=None, panels=others, title=title)
-            out[f"shock_time_vs_{col}.png"] = (fig, _shock_caption(fig, col))
+            out[f"shock_time_vs_{col}.png"] = (fig, _shock_caption(fig, col, drawable, None,
+                                                                   others))
         mine = [{**r, "_others": {c: r.get(c) for c in others}} for r in srows]
         if mine and len({r.get(col) for r in mine}) > 1:
             fig = scores_vs(mine, col, title=title)
