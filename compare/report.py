@@ -406,28 +406,129 @@ def write_report(result, out, *, history: str | None = None) -> list[Path]:
                       kind="run")
 
 
+def _table_detectors(table: Sequence[dict]) -> list[str]:
+    """The detectors of a shock table's ``numerical_<name>`` columns, ``paper`` first."""
+    names = [k.removeprefix("numerical_") for k in dict.fromkeys(k for r in table for k in r)
+             if k.startswith("numerical_")]
+    return sorted(names, key=lambda n: n != "paper")
+
+
+def _detectors_text(names: Sequence[str]) -> Text:
+    """Which detector each series of Figs 3-4 is, and what it measures."""
+    from .detect import get_detector
+    from .plan import SHOCK_SEARCH_FACTOR
+
+    said = []
+    for name in names:
+        d = get_detector(name).describe()
+        if name == "paper":
+            said.append("the reproduced numerical series is the paper's criterion "
+                        f"(`paper`: the first time the differences of adjacent strains "
+                        f"larger than {d['tol']:g} of the largest strain change sign "
+                        f"{d['min_changes']} or more times anywhere along the chain, "
+                        "as the paper defines its numerical shock time)")
+        elif name == "hump":
+            said.append(f"`hump` is drawn beside it (the same count inside the main hump "
+                        f"y > {d['theta']:g} max y only: a slope reversal of the pulse "
+                        "itself, blind to the ripples ahead of and behind it)")
+        else:
+            said.append(f"`{name}` is drawn beside them")
+    return Text(
+        "In Figs 3-4 " + "; ".join(said) + "; the predicted T_s is the characteristics' "
+        "first crossing, -1 / min phi(Y0)'. Every point is a shock-time-only run that "
+        "stops once every detector tripped, or at "
+        f"{SHOCK_SEARCH_FACTOR:g} T_s: a detector that did not trip by then is "
+        "undefined there, drawn as an open triangle on the panel's top edge and counted "
+        "in the caption. Times are lattice times.")
+
+
+def _claims_blocks(claims: Sequence[dict], names: Sequence[str]) -> list:
+    """The table of the paper's claims about Figs 3-4: each claim and its rule, then
+    one row per claim and panel with each detector's measurement and verdict."""
+    from .claims import CLAIMS
+
+    if not claims:
+        return []
+    rules = {c["claim"]: c["criterion"] for c in claims}
+    cells: dict = {}
+    for c in claims:
+        cells.setdefault((c["claim"], c["panel"]), {})[c["detector"]] = c
+    label = {n: ("the paper's criterion" if n == "paper" else n) for n in names}
+    header = ("claim", "panel", *(f"{label[n]}: {what}" for n in names
+                                  for what in ("measured", "verdict")))
+    body = tuple((f"({claim})", panel,
+                  *(x for n in names for x in (
+                      (by[n]["measured"], by[n]["verdict"]) if n in by else ("—", "—"))))
+                 for (claim, panel), by in cells.items())
+    return [Heading("The paper's claims about Figs 3-4", 3),
+            Text("Each claim as the paper states it (in our words) and the rule it is "
+                 "judged by; the verdicts are computed from the sweep data above "
+                 "(compare.claims.check_claims; T_S / T_s - 1 is the relative gap, its "
+                 "bracket from the detectors' time resolution; rho is Spearman's rank "
+                 "correlation). The same records are in shock_times.json, key "
+                 "`claims`."),
+            Items(tuple(f"({k}) {CLAIMS[k]} Rule: {rules[k]}." for k in CLAIMS if k in rules)),
+            Table(header, body)]
+
+
+def _figs34_blocks(table: Sequence[dict], images: dict) -> tuple[list, list, dict]:
+    """The Figs 3-4 section (which detector each series is, the table, the figures,
+    the claims) rendered into ``images``; the claims and the detectors' parameters."""
+    from .claims import check_claims
+    from .detect import get_detector
+
+    names = _table_detectors(table)
+    keys = list(dict.fromkeys(k for row in table for k in row))
+    blocks = [Heading("Shock time against p and delta0 (Figs 3-4)")]
+    if names:
+        blocks.append(_detectors_text(names))
+    blocks.append(Table(tuple(keys), tuple(tuple(_shock_cell(k, r.get(k)) for k in keys)
+                                           for r in table)))
+    for name, (fig, caption) in figures.sweep_figures(table).items():
+        images[f"{name}.png"] = _png(fig)
+        blocks.append(Image(f"{name}.png", caption))
+    claims = check_claims(table, names) if names else []
+    blocks += _claims_blocks(claims, names)
+    res = {figures.as_float(r.get("resolution")) for r in table}
+    every = {"interval": res.pop()} if len(res) == 1 and all(
+        math.isfinite(x) and x > 0 for x in res) else {}
+    return blocks, claims, {n: get_detector(n, **every).describe() for n in names}
+
+
+def _shock_cell(key: str, value) -> str:
+    """A cell of the Figs 3-4 table: a detector that never tripped is "not reached"."""
+    if key.startswith("numerical") and not math.isfinite(figures.as_float(value)):
+        return "not reached"
+    return _fmt(value)
+
+
 def write_reproduce_report(sections: Sequence, table: Sequence[dict], out) -> list[Path]:
     """Write the report of ``hertzshock reproduce`` into the folder ``out``.
 
     One section per scene (its summary, shock times and figures), then the table of
     shock times against p and delta0 with the figures of the paper's Figs 3-4
-    (:func:`compare.figures.shock_time_vs`, drawn when the table varies along that axis).
+    (:func:`compare.figures.shock_time_vs`, drawn when the table varies along that axis:
+    every ``numerical_<detector>`` column a series, the paper's criterion the reproduced
+    one) and the table of the paper's claims about them
+    (:func:`compare.claims.check_claims`, computed from the table).
 
     Parameters
     ----------
     sections : sequence of SceneResult
         One per scene, in report order.
     table : sequence of dict
-        Records with at least ``"p"``, ``"delta0"``, ``"predicted"``, ``"numerical"``
-        (lattice times), all keys shown; rows with the same ``"figure"`` form one sweep,
-        drawn against the parameter it varies.
+        Records with at least ``"p"``, ``"delta0"``, ``"predicted"`` and each
+        detector's ``"numerical_<detector>"`` (or one ``"numerical"``; lattice times),
+        optionally ``"resolution"``, all keys shown; rows with the same ``"figure"``
+        form one sweep, drawn against the parameter it varies.
     out : str or os.PathLike
 
     Returns
     -------
     list of pathlib.Path
         ``report.md``, ``report.html``, ``figures/*.png``, ``scenes/<name>.toml`` (the
-        resolved scenes) and ``shock_times.json`` (the table and versions).
+        resolved scenes) and ``shock_times.json`` (the table, the detectors'
+        parameters, the claims' records and the versions).
     """
     images: dict[str, bytes] = {}
     blocks = [Heading("hertzshock reproduce: shock and rarefaction in generalized "
@@ -444,16 +545,15 @@ def write_reproduce_report(sections: Sequence, table: Sequence[dict], out) -> li
         blocks += [Heading(str(result.scene.name)), *part]
         if scores_image is not None:
             blocks += [Heading("Scores", 3), scores_image]
+    claims, detectors = [], {}
     if table:
-        keys = list(dict.fromkeys(k for row in table for k in row))
-        blocks += [Heading("Shock time against p and delta0 (Figs 3-4)"),
-                   Table(tuple(keys), tuple(tuple(_fmt(r.get(k)) for k in keys) for r in table))]
-        for name, (fig, caption) in figures.sweep_figures(table).items():
-            images[f"{name}.png"] = _png(fig)
-            blocks.append(Image(f"{name}.png", caption))
+        part, claims, detectors = _figs34_blocks(table, images)
+        blocks += part
     run_versions = sections[0].versions if sections else versions()
     blocks += _dict_table("Versions", run_versions, ("package", "version"))
     files["shock_times.json"] = json.dumps(_plain({"table": list(table),
+                                                   "detectors": detectors,
+                                                   "claims": claims,
                                                    "versions": run_versions}),
                                            indent=2, allow_nan=False) + "\n"
     return _write_all(out, blocks, images, files, "hertzshock reproduce", keep=("sweeps",),

@@ -5,6 +5,11 @@ are the built-in sweep files ``fig3a`` ... ``fig4b``, run through :mod:`compare.
 one record per point), each point a scene that asks only for the predicted and numerical
 shock times (its lattice run stops once every detector tripped).
 ``quick`` keeps every other sweep value and a coarser shock-time resolution.
+
+The reproduced numerical shock time of Figs 3-4 is the paper's criterion (the ``paper``
+detector); ``hump`` is drawn beside it. The report's table of the paper's claims about
+Figs 3-4 is computed from the shock-time table by :func:`compare.claims.check_claims`
+and stored with it in ``shock_times.json``.
 """
 
 from __future__ import annotations
@@ -27,9 +32,23 @@ def _quick(scene: Scene) -> Scene:
     return scene.replace(**{"outputs.resolution": max(scene.outputs["resolution"], 1.0)})
 
 
+def _row(figure: str, r: dict, point) -> dict:
+    """A table row from a sweep's point row: every detector's time as
+    ``numerical_<detector>`` (the paper's criterion first) and the time resolution of
+    the detectors (the point's ``outputs.resolution``, the interval they are checked
+    at); no bare ``numerical`` column, which would not say whose time it is."""
+    times = {k: v for k, v in r.items() if k.startswith("numerical_")}
+    times = dict(sorted(times.items(), key=lambda kv: kv[0] != "numerical_paper"))
+    return {"figure": figure, "p": r["p"], "delta0": r["delta0"],
+            "predicted": r["predicted"], "degenerate": r["degenerate"], **times,
+            "resolution": point.scene.outputs["resolution"], "seconds": r["seconds"]}
+
+
 def shock_table(sweeps=SWEEPS, quick=False, progress=False, out=None,
                 workers: int | None = 1) -> list[dict]:
-    """One row per sweep point: figure, p, delta0, predicted and numerical t_s.
+    """One row per sweep point: figure, p, delta0, predicted and each detector's
+    numerical t_s (``numerical_paper``, the paper's criterion, first; then
+    ``numerical_hump``), the detectors' time ``resolution`` and the point's seconds.
 
     Each figure runs as a sweep (:func:`compare.sweeps.run_sweep`) with its records in
     ``out/<figure>`` (a temporary folder when ``out`` is None), so an interrupted
@@ -54,11 +73,8 @@ def shock_table(sweeps=SWEEPS, quick=False, progress=False, out=None,
             folder = Path(out if out is not None else tmp) / name
             result = run_sweep(sweep, folder, workers=workers, progress=progress)
             failed += [f"{name}: {r['error']}" for r in result.rows if r["status"] != "ok"]
-            for r in result.rows:
-                row = {"figure": name, "p": r["p"], "delta0": r["delta0"],
-                       "predicted": r["predicted"], "degenerate": r["degenerate"]}
-                row.update({k: v for k, v in r.items() if k.startswith("numerical_")})
-                rows.append({**row, "numerical": r["numerical"], "seconds": r["seconds"]})
+            rows += [_row(name, r, pt) for r, pt in zip(result.rows, result.points,
+                                                         strict=True)]
     if failed:
         raise SweepFailed(f"{len(failed)} sweep point(s) failed; first: {failed[0]}")
     return rows

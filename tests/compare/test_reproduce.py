@@ -2,6 +2,7 @@
 every figure displayed, a screenshot taken; the table covers every sweep point."""
 
 import json
+import re
 
 import pytest
 
@@ -50,3 +51,66 @@ def test_reproduce_report_displays_every_figure_in_chromium(reproduced, browser)
     assert all(w > 0 for w in widths), widths
     shot = browser.screenshot(page)
     assert shot[:8] == PNG and len(shot) > 50_000
+
+
+def _figs34(reproduced):
+    data = json.loads((reproduced / "shock_times.json").read_text())
+    return data, {(r["figure"], r["delta0"] if r["figure"].startswith("fig4") else r["p"]): r
+                  for r in data["table"]}
+
+
+def test_reproduce_rows_name_the_detector_of_every_time(reproduced):
+    data, _ = _figs34(reproduced)
+    for row in data["table"]:
+        assert "numerical" not in row  # a bare column would not say whose time it is
+        times = [k for k in row if k.startswith("numerical_")]
+        assert times == ["numerical_paper", "numerical_hump"]
+        assert row["resolution"] == 1.0  # --quick: the detectors checked every 1
+    assert data["detectors"]["paper"] == {"detector": "paper", "min_changes": 2,
+                                          "interval": 1.0, "tol": 1e-6}
+    assert data["detectors"]["hump"]["theta"] == 0.1
+
+
+def test_reproduce_fig4b_paper_criterion_before_and_falling_hump_after(reproduced):
+    """p = 1.5 over delta0: the paper's criterion trips before the predicted T_s and
+    ever earlier as delta0 grows, as the paper reports; hump lags the prediction."""
+    _, rows = _figs34(reproduced)
+    fig4b = [rows[k] for k in sorted(k for k in rows if k[0] == "fig4b")]
+    paper = [r["numerical_paper"] for r in fig4b]
+    assert len(fig4b) == 3 and paper == sorted(paper, reverse=True) and paper[0] > paper[-1]
+    assert all(r["numerical_paper"] < r["predicted"] < r["numerical_hump"] for r in fig4b)
+
+
+def test_reproduce_claims_are_computed_from_the_table(reproduced):
+    from compare._io import plain
+    from compare.claims import check_claims
+
+    data, _ = _figs34(reproduced)
+    assert data["claims"] == json.loads(json.dumps(plain(check_claims(data["table"]))))
+    verdict = {(c["claim"], c["panel"], c["detector"]): c["verdict"] for c in data["claims"]}
+    for key in (("a", "fig4b"), ("b", "fig3a"), ("b", "fig3b"), ("c", "fig4a"),
+                ("c", "fig4b"), ("d", "all")):
+        assert verdict[(*key, "paper")] == "holds", key
+    assert verdict[("d", "all", "hump")] == "does not hold"
+    md = (reproduced / "report.md").read_text()
+    assert "### The paper's claims about Figs 3-4" in md
+    assert "| claim | panel | the paper's criterion: measured |" in md
+
+
+def test_reproduce_captions_label_both_detectors_and_count_the_undefined(reproduced):
+    data, _ = _figs34(reproduced)
+    md = (reproduced / "report.md").read_text()
+    for axis in ("p", "delta0"):
+        (caption,) = re.findall(rf"\*(Shock time against {axis}, .*?)\*\n", md)
+        assert "Black squares (numerical, the paper's criterion)" in caption
+        assert "Blue diamonds (numerical, hump detector)" in caption
+        rows = [r for r in data["table"] if r["figure"].startswith(
+            "fig3" if axis == "p" else "fig4")]
+        missing = sum(r["numerical_hump"] is None for r in rows)
+        if missing:
+            assert f"hump at {missing} of {len(rows)} points" in caption
+        else:
+            assert "Undefined" not in caption
+    assert missing == 1  # --quick: p = 0.5, delta0 = 1e-4
+    sweep_md = (reproduced / "sweeps" / "fig4a" / "report.md").read_text()
+    assert "numerical, the paper's criterion" in sweep_md
