@@ -122,15 +122,22 @@ def _farthest(pt: dict) -> float:
     return max(abs(pt["gap_lo"]), abs(pt["gap"]))
 
 
+def _ranks(v: np.ndarray) -> np.ndarray:
+    """Ranks 1..n of ``v``, tied values sharing their mean rank."""
+    ranks = np.empty(v.size)
+    ranks[np.argsort(v, kind="stable")] = np.arange(1, v.size + 1)
+    _, tie = np.unique(v, return_inverse=True)
+    return (np.bincount(tie, weights=ranks) / np.bincount(tie))[tie]
+
+
 def rank_correlation(x, y) -> float:
     """Spearman's rank correlation of ``x`` and ``y`` (ties get their mean rank); NaN
-    for fewer than two points or a constant sequence."""
-    from scipy.stats import rankdata
-
+    for fewer than two points or a constant sequence. (Computed here: importing
+    ``scipy.stats`` for it would cost ``reproduce`` a few tenths of a second.)"""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.size < 2 or np.ptp(x) == 0 or np.ptp(y) == 0:
         return math.nan
-    return float(np.corrcoef(rankdata(x), rankdata(y))[0, 1])
+    return float(np.corrcoef(_ranks(x), _ranks(y))[0, 1])
 
 
 def _panels(table: Sequence[dict]) -> dict:

@@ -141,6 +141,8 @@ def test_rank_correlation_is_spearmans():
 
     x, y = [1, 2, 2, 3, 5, 4], [0.1, 0.5, 0.4, 0.9, 0.3, 0.8]
     assert rank_correlation(x, y) == pytest.approx(spearmanr(x, y).statistic, abs=1e-12)
+    x, y = [3, 1, 2, 2, 2, 7, 0], [1, 1, 0, 5, 5, 2, 9]  # ties in both
+    assert rank_correlation(x, y) == pytest.approx(spearmanr(x, y).statistic, abs=1e-12)
     assert rank_correlation([1, 2, 3], [3, 2, 1]) == pytest.approx(-1.0)
     assert math.isnan(rank_correlation([1, 2, 3], [1, 1, 1]))
     assert math.isnan(rank_correlation([1], [2]))
