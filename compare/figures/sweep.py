@@ -385,17 +385,16 @@ def _where(xs: Sequence[float], all_x: Sequence[float], axis: str) -> str:
     """The undefined points' positions: ``"delta0 <= 0.0003"`` when they are the
     smallest values, ``">="`` the largest, else listed."""
     xs, all_x = sorted(xs), sorted(all_x)
-    name = axis
     if xs == all_x[:len(xs)] and len(xs) < len(all_x):
-        return f"{name} <= {xs[-1]:g}"
+        return f"{axis} <= {xs[-1]:g}"
     if xs == all_x[len(all_x) - len(xs):] and len(xs) < len(all_x):
-        return f"{name} >= {xs[0]:g}"
-    return f"{name} = " + ", ".join(f"{x:g}" for x in xs)
+        return f"{axis} >= {xs[0]:g}"
+    return f"{axis} = " + ", ".join(f"{x:g}" for x in xs)
 
 
 def _undefined_note(col: str, style: dict, keys, groups, axis: str, panels) -> str:
-    """``"hump at 2 of 12 points (p = 0.5: delta0 <= 0.0003), where it did not trip
-    within the run"``, or "" when the series is defined everywhere."""
+    """``"hump at 2 of 12 points (p = 0.5: delta0 <= 0.0003): it did not trip within
+    the run"``, or "" when the series is defined everywhere."""
     places, bad, total, failed = [], 0, 0, 0
     for key in keys:
         group = groups[key]
@@ -425,14 +424,8 @@ def _shock_caption(fig, axis: str, rows: Sequence[dict] = (), log=False,
     labels = {x for ax in fig.axes if ax.get_visible()
               for x in ax.get_legend_handles_labels()[1]}
     rows = list(rows)
-    if not _detectors(rows):
-        drawn = [what for key, what in (("numerical", "numerical (black squares)"),
-                                        ("predicted", "predicted (red circles)"))
-                 if key in labels]
-        return f"shock time against {axis}: {' and '.join(drawn)}"
     panels = tuple(_default_panels(rows, axis) if panels is None else panels)
     keys, groups, off, beyond = _groups(rows, axis, log, panels)
-    split = f", one panel per {', '.join(panels)}" if panels else ""
     parts, missing, notes = [], [], []
     for col, style in _series(rows):
         if style["label"] not in labels:
@@ -443,19 +436,27 @@ def _shock_caption(fig, axis: str, rows: Sequence[dict] = (), log=False,
         note = _undefined_note(col, style, keys, groups, axis, panels)
         if note:
             notes.append(note)
+    tail = []
+    if notes:
+        tail.append("Undefined (open triangles on the top edge): " + "; ".join(notes) + ".")
+    if off:
+        tail.append(f"{len(off)} point(s) with {axis} <= 0 left off the log axis.")
+    if beyond:
+        tail.append(f"{beyond} further panel(s) beyond {MAX_PANELS} not drawn.")
+    if not _detectors(rows):  # one unnamed numerical column
+        drawn = [what for key, what in (("numerical", "numerical (black squares)"),
+                                        ("predicted", "predicted (red circles)"))
+                 if key in labels]
+        head = f"shock time against {axis}: {' and '.join(drawn)}"
+        return " ".join([head + "." if tail else head, *tail])
     res = {as_float(r.get("resolution")) for r in rows}
     every = (f", the detectors checked every {res.pop():g}" if len(res) == 1
              and all(math.isfinite(x) for x in res) else "")
+    split = f", one panel per {', '.join(panels)}" if panels else ""
     text = [f"Shock time against {axis}{split}.", *parts,
-            f"All times in lattice units{every}."]
-    if notes:
-        text.append("Undefined (open triangles on the top edge): " + "; ".join(notes) + ".")
+            f"All times in lattice units{every}.", *tail]
     if missing:
         text.append(f"No value at any point (not drawn): {', '.join(missing)}.")
-    if off:
-        text.append(f"{len(off)} point(s) with {axis} <= 0 left off the log axis.")
-    if beyond:
-        text.append(f"{beyond} further panel(s) beyond {MAX_PANELS} not drawn.")
     return " ".join(text)
 
 

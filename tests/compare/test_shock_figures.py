@@ -94,3 +94,15 @@ def test_rows_off_a_log_axis_are_counted():
                         "numerical_paper": 45.0, "numerical_hump": 58.0}]
     fig, caption = figures.sweep_figures(rows)["shock_time_vs_delta0"]
     assert "1 point(s) with delta0 <= 0 left off the log axis." in caption
+
+
+def test_one_unnamed_numerical_column_keeps_its_caption_and_counts_the_undefined():
+    rows = [{"p": p, "delta0": 0.01, "predicted": 100 / p,
+             "numerical": math.nan if p == 3.0 else 90 / p} for p in (1.5, 2.0, 3.0)]
+    fig = figures.shock_time_vs(rows, "p")
+    (ax,) = [a for a in fig.axes if a.get_visible()]
+    assert _legend(ax) == ["numerical", "predicted", "numerical: undefined at 1 of 3"]
+    caption = figures.sweep_figures([{**r, "figure": "f"} for r in rows])["shock_time_vs_p"][1]
+    assert caption == ("shock time against p: numerical (black squares) and predicted (red "
+                       "circles). Undefined (open triangles on the top edge): numerical at 1 "
+                       "of 3 points (delta0 = 0.01: p >= 3): it did not trip within the run.")
