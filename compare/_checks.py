@@ -74,3 +74,85 @@ def parse_size(value, name: str = "max_memory") -> int:
         raise ValueError(f"`{name}` = {value!r} is not allowed; allowed: a size in bytes "
                          "> 0, a number or a string like \"4 GiB\" or \"500 MB\"")
     return int(size)
+
+
+class FileKindError(ValueError):
+    """A file that is not what may be read: ``kind`` says what it is (``"a folder"``,
+    ``"a named pipe"``, ``"a symbolic link"``, ``"too large"``, ...)."""
+
+    def __init__(self, message: str, kind: str):
+        super().__init__(message)
+        self.kind = kind
+
+
+def file_kind(mode: int) -> str:
+    """What a file of ``st_mode`` ``mode`` is, as the messages word it."""
+    import stat
+
+    kinds = {stat.S_IFREG: "a regular file", stat.S_IFDIR: "a folder",
+             stat.S_IFIFO: "a named pipe", stat.S_IFCHR: "a character device",
+             stat.S_IFBLK: "a block device", stat.S_IFSOCK: "a socket",
+             stat.S_IFLNK: "a symbolic link"}
+    return kinds.get(stat.S_IFMT(mode), "not a regular file")
+
+
+def read_regular(path, limit: int, *, what: str = "file", follow_symlinks: bool = True
+                 ) -> bytes:
+    """The bytes of ``path``, read as an input must be: a regular file of at most
+    ``limit`` bytes, never a device, a named pipe, a socket or a folder, and (with
+    ``follow_symlinks`` false) not a symbolic link either.
+
+    The file is opened without blocking (a named pipe is refused, not waited on) and
+    checked on the open descriptor (what is read is what was checked); with
+    ``follow_symlinks`` false it is also checked before opening (``lstat``: a device is
+    refused without being opened) and opened with ``O_NOFOLLOW``. At most ``limit + 1``
+    bytes are ever read (a file that grows meanwhile is refused too).
+
+    Raises
+    ------
+    FileNotFoundError
+        No such file.
+    FileKindError
+        Not a regular file, or larger than ``limit``: the message names ``path``,
+        ``what`` it should be and what is allowed; ``kind`` says what it is.
+    OSError
+        Any other failure to read it.
+    """
+    import errno
+    import os
+    import stat
+
+    def refuse(kind: str, detail: str = ""):
+        raise FileKindError(f"{path}: the {what} is {kind}{detail}; allowed: a regular file "
+                            f"of at most {limit} bytes", kind)
+
+    flags = os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0)
+    if not follow_symlinks:
+        mode = os.lstat(path).st_mode
+        if not stat.S_ISREG(mode):
+            refuse(file_kind(mode))
+        flags |= getattr(os, "O_NOFOLLOW", 0)
+    try:
+        fd = os.open(path, flags)
+    except OSError as exc:
+        if exc.errno == errno.ELOOP and not follow_symlinks:
+            refuse("a symbolic link")  # swapped in after the check above
+        raise
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            refuse(file_kind(info.st_mode))
+        if info.st_size > limit:
+            refuse("too large", f" ({info.st_size} bytes)")
+        chunks, size = [], 0
+        while size <= limit:
+            chunk = os.read(fd, limit + 1 - size)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    finally:
+        os.close(fd)
+    if size > limit:
+        refuse("too large", f" (more than {limit} bytes: it grew while read)")
+    return b"".join(chunks)

@@ -9,7 +9,17 @@ never a traceback. ``-v`` / ``-q`` set the level of the ``lattice``, ``continuum
 ``compare`` and ``benchmarks`` loggers (the library logs, it does not print).
 """
 
+# ruff: noqa: E402 - the stop signals' handlers come before the imports (below)
 from __future__ import annotations
+
+import sys
+
+from . import _signals
+
+# First of all, before the imports below (tens of milliseconds): when this module is the
+# program (the console script, ``python -m compare.cli``), a stop signal during them
+# ends it at once in one line with its exit code, never a traceback (compare._signals).
+_signals.early(__name__)
 
 import argparse
 import dataclasses
@@ -20,7 +30,6 @@ import logging
 import os
 import re
 import shlex
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -35,7 +44,8 @@ DESCRIPTION = """\
 Discrete generalized-Hertzian chains against their quasi-continuum: run scenes, sweeps,
 convergence and work-precision studies, predict shock times, list the methods.
 
-Exit codes: 0 done, 1 a run failed, 2 bad input, 130 interrupted."""
+Exit codes: 0 done, 1 a run failed, 2 bad input, 130 interrupted (Ctrl-C), 143
+stopped by SIGTERM, 129 by SIGHUP."""
 
 _ROLE = re.compile(r":(?:func|class|mod|data|attr|meth|obj|exc|ref|math):`~?([^`]*)`")
 _LITERAL = re.compile(r"``([^`]*)``")
@@ -549,6 +559,17 @@ def _steps(text):
     return int(value)
 
 
+def _seconds(text):
+    try:
+        value = float(text)
+    except ValueError:
+        value = None
+    if value is None or not 0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: seconds > 0 "
+                                         "(e.g. 10)")
+    return value
+
+
 def _writer_options(ap, budgets=False):
     ap.add_argument("--wait", action="store_true",
                     help="wait for another process writing the same --out (default: refuse)")
@@ -571,6 +592,9 @@ def _add_sweep(sub) -> None:
     w.add_argument("--scheduler", default=None, metavar="ADDRESS|local",
                    help="run on Dask distributed: a scheduler address, or 'local' to "
                         "start a LocalCluster")
+    w.add_argument("--scheduler-timeout", type=_seconds, default=None, metavar="SECONDS",
+                   help="how long to try reaching the --scheduler address before refusing "
+                        "it (default: 10)")
     w.add_argument("--retry-failed", action="store_true",
                    help="compute again the points stored as failed")
     w.add_argument("--dry-run", action="store_true", help="list the points, run nothing")
@@ -594,15 +618,19 @@ def _sweep(args) -> int:
         return 0
     from .sweeps import SweepInterrupted, run_sweep
 
+    if args.scheduler_timeout is not None and args.scheduler is None:
+        raise ValueError(f"`--scheduler-timeout` = {args.scheduler_timeout:g} is not allowed "
+                         "without --scheduler; allowed: --scheduler ADDRESS with it")
+    timeout = {} if args.scheduler_timeout is None else {
+        "scheduler_timeout": args.scheduler_timeout}
     replaced = (Path(args.out) / "sweep.json").is_file()  # summaries written before
     try:
         with _locked(args):
             result = run_sweep(sweep, _out(args.out), workers=args.workers,
                                scheduler=args.scheduler, retry_failed=args.retry_failed,
-                               progress=_progress(args))
-    except SweepInterrupted as exc:
-        print(f"{PROG}: {exc}", file=sys.stderr)
-        return 130
+                               progress=_progress(args), **timeout)
+    except SweepInterrupted as exc:  # by SIGINT, SIGTERM or SIGHUP: summaries written
+        return _stopped(exc, str(exc))
     summary = {k: v for k, v in result.manifest().items() if k != "versions"}
     _emit(args, summary,
           f"{sweep.name}: {result.stored} of {result.unique} points stored in {args.out} "
@@ -765,14 +793,31 @@ def parser() -> Parser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from ._io import COMMAND
+    """Run the command line ``argv`` (default: ``sys.argv[1:]``); its exit code.
 
-    argv = list(sys.argv[1:] if argv is None else argv)
-    token = COMMAND.set(shlex.join([PROG, *argv]))  # the `history` of fields.nc
-    try:
-        return _main(argv)
-    finally:
-        COMMAND.reset(token)
+    SIGINT, SIGTERM and SIGHUP stop any command alike (compare._signals): what finished
+    is kept, one line on stderr, exit code 130, 143 or 129.
+    """
+    with _signals.stopping():
+        try:
+            from ._io import COMMAND
+
+            argv = list(sys.argv[1:] if argv is None else argv)
+            token = COMMAND.set(shlex.join([PROG, *argv]))  # the `history` of fields.nc
+            try:
+                return _main(argv)
+            finally:
+                COMMAND.reset(token)
+        except KeyboardInterrupt as exc:  # a stop outside _main's own handler
+            return _stopped(exc)
+
+
+def _stopped(exc: BaseException, line: str | None = None) -> int:
+    """Say in one line what stopped the command (``line``, else the signal's words); the
+    exit code. A further signal from here on ends the process at once."""
+    _signals.finish()
+    print(f"{PROG}: {line or _signals.reason(exc)}", file=sys.stderr)
+    return _signals.exit_code(exc)
 
 
 def _main(argv: list[str]) -> int:
@@ -797,14 +842,15 @@ def _main(argv: list[str]) -> int:
             return 1
         print(f"{PROG}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"{PROG}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:  # SIGINT, SIGTERM, SIGHUP (compare._signals)
+        return _stopped(exc)
     except Exception as exc:
         # imported only here: a refused input must not wait for the numerical libraries
         from .errors import RUN_ERRORS
-        from .sweeps import SweepFailed
+        from .sweeps import SweepFailed, SweepInterrupted
 
+        if isinstance(exc, SweepInterrupted):  # a sweep inside a command (reproduce)
+            return _stopped(exc, str(exc))
         if not isinstance(exc, RUN_ERRORS + (SweepFailed,)):
             raise
         print(f"{PROG}: run failed: {type(exc).__name__}: {exc}", file=sys.stderr)

@@ -10,17 +10,22 @@ interrupted one.  Running the same sweep again computes only what is missing.
 from __future__ import annotations
 
 import datetime as _dt
+import logging
+import signal
 import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .executors import Task, make_executor
+from .._signals import held, reason, signal_of
+from .executors import DEFAULT_SCHEDULER_TIMEOUT, Task, make_executor
 from .records import RecordStore
 from .spec import Sweep
 from .summary import figures, point_rows, score_rows, to_csv, to_dataset
 
 __all__ = ["SweepFailed", "SweepInterrupted", "SweepResult", "run_sweep"]
+
+log = logging.getLogger(__name__)
 
 #: Rows of the point table in the report pages (summary.csv has them all).
 _TABLE_ROWS = 500
@@ -31,18 +36,21 @@ class SweepFailed(Exception):
 
 
 class SweepInterrupted(Exception):
-    """Ctrl-C during a sweep: the finished points are stored, the summaries written.
+    """Ctrl-C (or SIGTERM, SIGHUP: compare._signals) during a sweep: the finished points
+    are stored, the summaries written.
 
     Attributes
     ----------
     result : SweepResult
         What was stored when the sweep stopped.
+    signum : int
+        The signal that stopped it (SIGINT for Ctrl-C or a plain ``KeyboardInterrupt``).
     """
 
-    def __init__(self, result: SweepResult):
-        self.result = result
-        super().__init__(f"interrupted: {result.stored} of {result.unique} points stored in "
-                         f"{result.out}; run the same command again to resume")
+    def __init__(self, result: SweepResult, signum: int = signal.SIGINT):
+        self.result, self.signum = result, int(signum)
+        super().__init__(f"{reason(self.signum)}: {result.stored} of {result.unique} points "
+                         f"stored in {result.out}; run the same command again to resume")
 
 
 @dataclass(frozen=True, eq=False)
@@ -234,7 +242,8 @@ def _usable(rec, retry_failed) -> bool:
 
 def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
               scheduler: str | None = None, retry_failed: bool = False,
-              progress: bool = False, on_record=None, executor=None) -> SweepResult:
+              progress: bool = False, on_record=None, executor=None,
+              scheduler_timeout: float = DEFAULT_SCHEDULER_TIMEOUT) -> SweepResult:
     """Run ``sweep`` into the folder ``out``; the :class:`SweepResult`.
 
     Parameters
@@ -257,22 +266,83 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
         Called with each new record after it is stored.
     executor : Serial, Pool or Dask, optional
         An executor object instead of ``workers`` and ``scheduler``.
+    scheduler_timeout : float
+        Seconds to try reaching a ``scheduler`` address (default 10); an address that
+        does not answer as a Dask scheduler in that time is refused (``ValueError``)
+        before anything runs.
 
     Raises
     ------
     SweepInterrupted
-        On Ctrl-C, after the summaries of the stored points are written.
+        On Ctrl-C (or SIGTERM, SIGHUP under the command line), after the summaries of
+        the stored points are written.
+    ValueError
+        A ``records`` entry that is not a folder, or a scheduler that cannot be reached.
     """
     if not isinstance(sweep, Sweep):
         sweep = Sweep.load(sweep)
     start = time.perf_counter()
     out = Path(out)
     store = RecordStore(out)
+    store.check()
     if executor is None:
-        executor = make_executor(workers, scheduler)
+        executor = make_executor(workers, scheduler, timeout=scheduler_timeout)
     unique = {}
     for pt in sweep.points():
         unique.setdefault(pt.key, pt)
+    records, todo, corrupt = _read_stored(store, unique, retry_failed)
+    reused = len(records)
+    prepare = getattr(executor, "prepare", None)
+    if prepare is not None and todo:
+        prepare()  # a scheduler that cannot be reached is refused before the bar
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=len(unique), initial=reused, unit="point", desc=sweep.name,
+               disable=not progress, file=sys.stderr, dynamic_ncols=True)
+    computed = 0
+    interrupted = None
+    jobs = None
+    try:
+        todo.sort(key=_cost, reverse=True)  # longest first: the last points end together
+        jobs = executor.run([Task(pt.key, pt.scene.to_toml(), pt.scene.name) for pt in todo])
+        for key, payload in jobs:
+            rec = _record(unique[key], payload)
+            with held():  # a stop signal waits for the record to be on disk
+                store.write(rec)
+                records[key] = rec
+                computed += 1
+            bar.update()
+            if on_record is not None:
+                on_record(rec)
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM / SIGHUP (compare._signals)
+        interrupted = exc
+    finally:
+        if jobs is not None:
+            jobs.close()
+        bar.close()
+    failed = sum(rec["status"] != "ok" for rec in records.values())
+    result = SweepResult(sweep=sweep, out=out, records=records, computed=computed,
+                         reused=reused, failed=failed, reruns=executor.reruns,
+                         corrupt=corrupt, interrupted=interrupted is not None,
+                         executor=executor.description,
+                         seconds=time.perf_counter() - start)
+    paths = []
+    try:
+        with held():  # the summaries agree with the records: a signal waits for them
+            paths = result.write(out)
+    except KeyboardInterrupt as exc:  # came while they were written (held: complete)
+        if interrupted is None:
+            interrupted = exc
+    result.paths.extend(paths)
+    if interrupted is not None:
+        raise SweepInterrupted(result, signal_of(interrupted))
+    return result
+
+
+def _read_stored(store: RecordStore, unique: dict, retry_failed: bool):
+    """The stored records that can be used, the points to compute, and the bad records
+    found (key, why): each is computed again, its entry cleared (:meth:`RecordStore.discard`)."""
     records, todo, corrupt = {}, [], []
     for key, pt in unique.items():
         rec, why = store.read(key)
@@ -280,41 +350,11 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
             records[key] = rec
             continue
         if why is not None:
+            moved = store.discard(key)
+            if moved is not None:
+                why = f"{why}; moved aside to {moved}"
+                log.warning("sweep record %s: %s; its point is computed again",
+                            store.path(key), why)
             corrupt.append((key, why))
-            store.discard(key)
         todo.append(pt)
-    reused = len(records)
-
-    from tqdm.auto import tqdm
-
-    bar = tqdm(total=len(unique), initial=reused, unit="point", desc=sweep.name,
-               disable=not progress, file=sys.stderr, dynamic_ncols=True)
-    computed = 0
-    interrupted = False
-    todo.sort(key=_cost, reverse=True)  # longest first: the last points end together
-    jobs = executor.run([Task(pt.key, pt.scene.to_toml(), pt.scene.name) for pt in todo])
-    try:
-        for key, payload in jobs:
-            rec = _record(unique[key], payload)
-            store.write(rec)
-            records[key] = rec
-            computed += 1
-            bar.update()
-            if on_record is not None:
-                on_record(rec)
-    except KeyboardInterrupt:
-        interrupted = True
-    finally:
-        jobs.close()
-        bar.close()
-    failed = sum(rec["status"] != "ok" for rec in records.values())
-    result = SweepResult(sweep=sweep, out=out, records=records, computed=computed,
-                         reused=reused, failed=failed, reruns=executor.reruns,
-                         corrupt=corrupt, interrupted=interrupted,
-                         executor=executor.description,
-                         seconds=time.perf_counter() - start)
-    paths = result.write(out)
-    result.paths.extend(paths)
-    if interrupted:
-        raise SweepInterrupted(result)
-    return result
+    return records, todo, corrupt

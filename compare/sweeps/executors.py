@@ -16,7 +16,10 @@ point keeps running after the sweep returns.
   worker itself (``distributed.scheduler.allowed-failures``); a task that kills too many
   workers comes back as ``KilledWorker`` and is recorded as failed.
 
-Workers ignore SIGINT: Ctrl-C reaches the client, which stops them and keeps what is stored.
+Workers ignore SIGINT and SIGHUP (they start with both blocked:
+:func:`compare._signals.quiet_children`), which a terminal sends to its whole process
+group: Ctrl-C, SIGTERM or SIGHUP reach the client, which stops them (SIGTERM, then
+SIGKILL after :data:`STOP_SECONDS`) and keeps what is stored.
 No orphans: while a pool or a Dask client runs, a small :func:`reaper` process kills
 every process the sweep started (workers, fork server, resource tracker, Dask's workers,
 also those still starting up) within a second of the sweep's death, SIGKILL included;
@@ -33,20 +36,27 @@ import os
 import select
 import signal
 import threading
+import time
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 
-from .._checks import integer
+from .._checks import integer, positive
 from .._io import pid_alive as _alive
+from .._signals import held, quiet_children
 from .compute import compute
 
-__all__ = ["MAX_ATTEMPTS", "REAP_SECONDS", "WATCH_SECONDS", "Dask", "Pool", "Serial", "Task",
-           "make_executor", "reaper", "watch_parent"]
+__all__ = ["DEFAULT_SCHEDULER_TIMEOUT", "MAX_ATTEMPTS", "REAP_SECONDS", "STOP_SECONDS",
+           "WATCH_SECONDS", "Dask", "Pool", "Serial", "Task", "make_executor", "reaper",
+           "watch_parent"]
 
 #: How many times a point whose worker died is started before it is recorded as failed.
 MAX_ATTEMPTS = 3
+#: Seconds to reach a Dask scheduler address (``--scheduler-timeout``).
+DEFAULT_SCHEDULER_TIMEOUT = 10.0
+#: How long a stopped pool worker has to exit after SIGTERM before it is killed (seconds).
+STOP_SECONDS = 0.5
 #: The workers' environment: one thread each (the numerical libraries must not
 #: oversubscribe the cores), and no progress bars of their own (the sweep has one).
 _WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
@@ -177,9 +187,10 @@ def reaper():
     import subprocess
     import sys
 
-    proc = subprocess.Popen([sys.executable, "-S", "-c", _REAPER, str(os.getpid()),
-                             str(REAP_SECONDS)], stdin=subprocess.DEVNULL,
-                            close_fds=True, start_new_session=False)
+    with quiet_children():  # a Ctrl-C to the terminal's group is the sweep's, not its
+        proc = subprocess.Popen([sys.executable, "-S", "-c", _REAPER, str(os.getpid()),
+                                 str(REAP_SECONDS)], stdin=subprocess.DEVNULL,
+                                close_fds=True, start_new_session=False)
     try:
         yield proc
     finally:
@@ -187,8 +198,22 @@ def reaper():
         proc.wait()
 
 
+def _quiet_worker() -> None:
+    """In a worker process: SIGINT and SIGHUP ignored (the sweep's to handle: blocked
+    since the process started), and the progress bars' lock a thread lock.  tqdm's
+    default lock is a named semaphore of multiprocessing, which a worker stopped in the
+    middle of a point (the sweep ends it) cannot release: the resource tracker would
+    then warn of a "leaked semaphore" on stderr at the sweep's exit."""
+    import tqdm
+
+    for name in ("SIGINT", "SIGHUP"):
+        if hasattr(signal, name) and threading.current_thread() is threading.main_thread():
+            signal.signal(getattr(signal, name), signal.SIG_IGN)
+    tqdm.tqdm.set_lock(threading.RLock())
+
+
 def _worker_init(parent: int):
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _quiet_worker()
     watch_parent(parent)
 
 
@@ -219,11 +244,17 @@ class Pool:
     @staticmethod
     def _context():
         import multiprocessing as mp
-        from multiprocessing import forkserver
+        from multiprocessing import forkserver, resource_tracker
 
         ctx = mp.get_context("forkserver")
         ctx.set_forkserver_preload(_PRELOAD)
-        with _Env(_WORKER_ENV):  # the workers fork from the server: its environment
+        # the workers fork from the server: its environment, and SIGINT and SIGHUP
+        # blocked from its first instant (its preload takes seconds: a Ctrl-C then
+        # would print its traceback), so in every worker too.  The resource tracker
+        # first, on its own: starting it unblocks SIGINT in this thread when done
+        with _Env(_WORKER_ENV), quiet_children():
+            resource_tracker.ensure_running()
+        with _Env(_WORKER_ENV), quiet_children():
             forkserver.ensure_running()
         return ctx
 
@@ -231,16 +262,21 @@ class Pool:
     def _stop(executor):
         """Stop the workers now: cancel what waits, end what runs (the records of finished
         points are already on disk)."""
+        processes = list((getattr(executor, "_processes", None) or {}).values())
         executor.shutdown(wait=False, cancel_futures=True)
         terminate = getattr(executor, "terminate_workers", None)  # Python >= 3.14
         if terminate is not None:
             terminate()
-            return
-        for proc in list((getattr(executor, "_processes", None) or {}).values()):
-            if proc.is_alive():
-                proc.terminate()
-        for proc in list((getattr(executor, "_processes", None) or {}).values()):
-            proc.join(timeout=5)
+        else:
+            for proc in processes:
+                if proc.is_alive():
+                    proc.terminate()
+        deadline = time.monotonic() + STOP_SECONDS
+        for proc in processes:
+            proc.join(timeout=max(0.0, deadline - time.monotonic()))
+            if proc.is_alive():  # busy in compiled code, or not yet started up
+                proc.kill()
+                proc.join(timeout=STOP_SECONDS)
 
     def run(self, tasks):
         with reaper():
@@ -294,6 +330,7 @@ def _watch_plugin(pid: int):
 
     class WatchParent(WorkerPlugin):
         def setup(self, worker):
+            _quiet_worker()
             watch_parent(pid)
 
     return WatchParent()
@@ -303,44 +340,111 @@ class Dask:
     """Dask distributed: ``scheduler`` is ``"local"`` (start a LocalCluster of ``workers``
     processes, one thread each) or the address of a running scheduler; its workers must
     have hertzshock installed.  The client writes the records: workers need no shared disk.
-    ``timeout``: how long to try reaching a scheduler address.
+
+    ``timeout``: seconds (or a Dask duration such as ``"10s"``) to reach a scheduler
+    address.  :meth:`prepare` checks the address before anything runs: a port where
+    nothing listens is refused at once, an endpoint that does not answer Dask's
+    handshake within ``timeout`` (an HTTP server, say) is refused then; Dask's own
+    connect would retry a refused port until its timeout and wait on a silent endpoint
+    for ever.
     """
 
     def __init__(self, scheduler: str = "local", workers: int | None = None,
-                 timeout: str = "10s"):
+                 timeout: float | str = DEFAULT_SCHEDULER_TIMEOUT):
         if not isinstance(scheduler, str) or not scheduler:
             raise ValueError(f"`scheduler` must be 'local' or an address like "
                              f"'tcp://host:8786', got {scheduler!r}")
-        self.scheduler, self.timeout = scheduler, timeout
+        if isinstance(timeout, str):
+            from dask.utils import parse_timedelta
+
+            try:
+                seconds = parse_timedelta(timeout, "s")
+            except (ValueError, KeyError, TypeError):
+                raise ValueError(f"`scheduler_timeout` = {timeout!r} is not allowed; "
+                                 "allowed: seconds > 0 (e.g. 10 or '10s')") from None
+        else:
+            seconds = timeout
+        self.scheduler = scheduler
+        self.timeout = positive("scheduler_timeout", seconds)
         self.workers = workers or len(os.sched_getaffinity(0))
         where = (f"LocalCluster, {self.workers} workers" if scheduler == "local"
                  else scheduler)
         self.description = f"dask distributed ({where})"
         self.reruns = 0
 
+    def _refuse(self, why: str) -> ValueError:
+        return ValueError(f"`--scheduler` {self.scheduler!r}: cannot reach the Dask scheduler "
+                          f"({why}); allowed: the address of a running Dask scheduler (start "
+                          "one: `dask scheduler`), or 'local'")
+
+    def prepare(self) -> None:
+        """Refuse (``ValueError``, one line) a scheduler address that does not answer as a
+        Dask scheduler within ``timeout``; nothing to check for ``"local"``."""
+        if self.scheduler == "local":
+            return
+        from distributed.comm.addressing import parse_address, parse_host_port
+
+        deadline = time.monotonic() + self.timeout
+        try:
+            scheme, loc = parse_address(self.scheduler)
+        except ValueError as exc:
+            raise self._refuse(f"not an address: {exc}") from None
+        if scheme in ("tcp", "tls"):
+            import socket
+
+            try:
+                host, port = parse_host_port(loc)
+                socket.create_connection((host, port), timeout=self.timeout).close()
+            except ConnectionRefusedError:
+                raise self._refuse("connection refused: nothing listens there") from None
+            except TimeoutError:
+                raise self._refuse(f"no connection within {self.timeout:g} s") from None
+            except (OSError, ValueError) as exc:
+                raise self._refuse(getattr(exc, "strerror", None) or str(exc)) from None
+        why = _handshake(self.scheduler, max(0.1, deadline - time.monotonic()))
+        if why is not None:
+            raise self._refuse(why)
+
     def _client(self):
         from distributed import Client, LocalCluster
 
-        if self.scheduler == "local":
-            import dask
+        if self.scheduler != "local":
+            try:
+                return Client(self.scheduler, timeout=self.timeout), None
+            except (OSError, TimeoutError) as exc:
+                raise self._refuse(str(exc)) from None
+        from multiprocessing import resource_tracker
 
-            with _Env(_WORKER_ENV), dask.config.set(_LOCAL_DASK_CONFIG):
+        import dask
+
+        # the resource tracker first, on its own: Dask's first queue would start it
+        # from the thread that starts the workers, and starting it unblocks SIGINT in
+        # that thread (for every worker started after it)
+        with quiet_children():
+            resource_tracker.ensure_running()
+        client = cluster = None
+        try:
+            # a stop signal waits for the cluster to be up (seconds), so that it is
+            # closed, never left half started; its worker processes (and the threads
+            # that start them, restarts too) begin with SIGINT and SIGHUP blocked: a
+            # Ctrl-C to the terminal's process group reaches only this process, which
+            # stops them quietly
+            with held(), _Env(_WORKER_ENV), dask.config.set(_LOCAL_DASK_CONFIG), \
+                    quiet_children():
                 # no dashboard, and its HTTP server on a free port, not on 8787:
                 # concurrent clusters (parallel test runs) must not collide
                 cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
                                        processes=True, silence_logs=logging.ERROR,
                                        scheduler_kwargs={"dashboard": False,
                                                          "dashboard_address": ":0"})
-            client = Client(cluster)
-            # a LocalCluster's worker processes end with this one (SIGKILL included)
-            client.register_plugin(_watch_plugin(os.getpid()), name="hertzshock-watch-parent")
-            return client, cluster
-        try:
-            return Client(self.scheduler, timeout=self.timeout), None
-        except (OSError, TimeoutError) as exc:
-            raise ValueError(f"`--scheduler` {self.scheduler!r}: cannot reach the Dask "
-                             f"scheduler ({exc}); start one (`dask scheduler`) or use "
-                             "'local'") from None
+                client = Client(cluster, timeout=self.timeout)
+                # a LocalCluster's worker processes end with this one (SIGKILL included)
+                client.register_plugin(_watch_plugin(os.getpid()),
+                                       name="hertzshock-watch-parent")
+        except BaseException:
+            self._stop(client, cluster, (), now=True)
+            raise
+        return client, cluster
 
     def run(self, tasks):
         tasks = list(tasks)
@@ -369,15 +473,78 @@ class Dask:
                         "KilledWorker", f"Dask workers died while computing this point "
                         f"({exc}); run the sweep again to retry it")
                 yield task.key, payload
-        finally:
-            client.cancel(list(futures), force=True)
-            client.close()
+        except BaseException:  # interrupted, or closed early: stop the workers now
+            self._stop(client, cluster, futures, now=True)
+            raise
+        self._stop(client, cluster, futures)
+
+    @staticmethod
+    def _stop(client, cluster, futures, now: bool = False) -> None:
+        """Cancel what runs, close the client and the cluster, quietly.  ``now``: first
+        end a LocalCluster's worker processes (SIGKILL: their points are lost anyway, and
+        Dask's graceful close waits seconds for a busy worker), their nannies told not to
+        restart them."""
+        quiet = logging.getLogger("distributed")
+        level = quiet.level
+        quiet.setLevel(logging.CRITICAL)  # a worker lost mid-task is no news here
+        try:
+            if now and cluster is not None:
+                for nanny in list(getattr(cluster, "workers", {}).values()):
+                    with contextlib.suppress(Exception):
+                        nanny.close_gracefully(reason="hertzshock-stop")  # no restart
+                    with contextlib.suppress(Exception):
+                        if nanny.pid:
+                            os.kill(nanny.pid, signal.SIGKILL)
+            if client is not None:
+                with contextlib.suppress(Exception):
+                    client.cancel(list(futures), force=True)
+                with contextlib.suppress(Exception):
+                    client.close(timeout=STOP_SECONDS * 4)
             if cluster is not None:
-                cluster.close()
+                with contextlib.suppress(Exception):
+                    cluster.close(timeout=STOP_SECONDS * 4)
+        finally:
+            quiet.setLevel(level)
 
 
-def make_executor(workers: int | None = None, scheduler: str | None = None):
-    """The executor for ``--workers N`` and ``--scheduler ADDRESS|local``.
+def _handshake(address: str, timeout: float) -> str | None:
+    """None if ``address`` completes Dask's handshake within ``timeout`` seconds, else
+    why not.  Run on a thread of its own with its own event loop (the caller may have
+    one running), given up after ``timeout``: it never keeps the caller waiting longer."""
+    import asyncio
+
+    outcome: list[str | None] = []
+
+    async def shake():
+        from distributed.comm import connect
+        from distributed.security import Security
+
+        comm = await connect(address, timeout=timeout,
+                             **Security().get_connection_args("client"))
+        await comm.close()
+
+    def attempt():
+        try:
+            asyncio.run(asyncio.wait_for(shake(), timeout))
+            outcome.append(None)
+        except TimeoutError:
+            outcome.append(f"no Dask handshake within {timeout:.3g} s: not a Dask scheduler?")
+        except Exception as exc:  # noqa: BLE001 - anything but a handshake is a refusal
+            outcome.append(f"not a Dask scheduler: {type(exc).__name__}: "
+                           f"{str(exc).splitlines()[0] if str(exc) else ''}".rstrip(": "))
+
+    thread = threading.Thread(target=attempt, name="hertzshock-dask-handshake", daemon=True)
+    thread.start()
+    thread.join(timeout + 1.0)
+    if not outcome:
+        return f"no Dask handshake within {timeout:.3g} s: not a Dask scheduler?"
+    return outcome[0]
+
+
+def make_executor(workers: int | None = None, scheduler: str | None = None, *,
+                  timeout: float | str = DEFAULT_SCHEDULER_TIMEOUT):
+    """The executor for ``--workers N`` and ``--scheduler ADDRESS|local``
+    (``--scheduler-timeout``: ``timeout``).
 
     ``scheduler`` given: :class:`Dask`.  Otherwise ``workers == 1``: :class:`Serial`; any
     other ``workers`` (default: the cores): :class:`Pool`.
@@ -385,7 +552,7 @@ def make_executor(workers: int | None = None, scheduler: str | None = None):
     if workers is not None:
         workers = integer("workers", workers, 1)
     if scheduler is not None:
-        return Dask(scheduler, workers)
+        return Dask(scheduler, workers, timeout=timeout)
     if workers == 1:
         return Serial()
     return Pool(workers)
