@@ -287,23 +287,23 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
     store.check()
     if executor is None:
         executor = make_executor(workers, scheduler, timeout=scheduler_timeout)
-    unique = {}
-    for pt in sweep.points():
-        unique.setdefault(pt.key, pt)
-    records, todo, corrupt = _read_stored(store, unique, retry_failed)
-    reused = len(records)
-    prepare = getattr(executor, "prepare", None)
-    if prepare is not None and todo:
-        prepare()  # a scheduler that cannot be reached is refused before the bar
+    unique, records, todo, corrupt = {}, {}, [], []
+    computed = reused = 0
+    interrupted = bar = jobs = None
+    try:  # from here on a stop (Ctrl-C, SIGTERM, SIGHUP) still writes the summaries
+        with held():  # a stop waits for the records to be read: the summaries count all
+            for pt in sweep.points():
+                unique.setdefault(pt.key, pt)
+            records, todo, corrupt = _read_stored(store, unique, retry_failed)
+            reused = len(records)
+        prepare = getattr(executor, "prepare", None)
+        if prepare is not None and todo:
+            prepare()  # a scheduler that cannot be reached is refused before the bar
 
-    from tqdm.auto import tqdm
+        from tqdm.auto import tqdm
 
-    bar = tqdm(total=len(unique), initial=reused, unit="point", desc=sweep.name,
-               disable=not progress, file=sys.stderr, dynamic_ncols=True)
-    computed = 0
-    interrupted = None
-    jobs = None
-    try:
+        bar = tqdm(total=len(unique), initial=reused, unit="point", desc=sweep.name,
+                   disable=not progress, file=sys.stderr, dynamic_ncols=True)
         todo.sort(key=_cost, reverse=True)  # longest first: the last points end together
         jobs = executor.run([Task(pt.key, pt.scene.to_toml(), pt.scene.name) for pt in todo])
         for key, payload in jobs:
@@ -320,7 +320,8 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
     finally:
         if jobs is not None:
             jobs.close()
-        bar.close()
+        if bar is not None:
+            bar.close()
     failed = sum(rec["status"] != "ok" for rec in records.values())
     result = SweepResult(sweep=sweep, out=out, records=records, computed=computed,
                          reused=reused, failed=failed, reruns=executor.reruns,

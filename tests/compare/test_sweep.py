@@ -4,6 +4,7 @@ The points are the paper's shock-time runs (the base ``fig3a``: predicted and nu
 ``t_s``, the lattice stopping once the detectors trip), 0.1-0.5 s each.
 """
 
+import http.server
 import json
 import multiprocessing
 import os
@@ -405,3 +406,97 @@ def test_random_sweep_files_load_or_fail_in_one_line():
 
     check()
     assert len(loaded) >= 5  # the strategy reaches valid sweeps, not only refusals
+
+
+# --- reaching a scheduler: a timeout, and a non-Dask endpoint refused before the bar -------
+
+class _Quiet(http.server.BaseHTTPRequestHandler):
+    def do_GET(self):  # noqa: N802 - the http.server name
+        self.send_response(200)
+        self.end_headers()
+
+    def log_message(self, *args):
+        pass
+
+
+@pytest.fixture
+def http_port():
+    """A port on the loopback interface where an HTTP server (not Dask) listens."""
+    import threading
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), _Quiet)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    yield server.server_address[1]
+    server.shutdown()
+    server.server_close()
+
+
+def _closed_port() -> int:
+    import socket
+
+    with socket.socket() as sock:  # bound, then closed: nothing listens there
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def _cli(tmp_path, *args, timeout=120):
+    env = {k: v for k, v in os.environ.items() if k != "TQDM_DISABLE"}  # a bar would show
+    env["PYTHONPATH"] = str(Path(__file__).resolve().parents[2])
+    (tmp_path / "six.toml").write_text(SIX)
+    return subprocess.run([sys.executable, "-m", "compare.cli", "sweep", "six.toml", "--out",
+                           "o", *args], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_a_non_dask_endpoint_is_refused_in_one_line_before_the_progress_bar(tmp_path,
+                                                                           http_port):
+    address = f"tcp://127.0.0.1:{http_port}"
+    done = _cli(tmp_path, "--scheduler", address, "--scheduler-timeout", "2")
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1, done.stderr  # no progress bar, no traceback
+    assert lines[0].startswith(f"hertzshock: error: `--scheduler` {address!r}: cannot reach "
+                               "the Dask scheduler (no Dask handshake within 2 s")
+    assert not (tmp_path / "o" / "records").exists()
+
+
+def test_a_closed_port_is_refused_at_once(tmp_path):
+    import distributed.comm  # noqa: F401 - imported before the clock starts
+
+    from compare.sweeps import Dask
+
+    address = f"tcp://127.0.0.1:{_closed_port()}"
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=r"connection refused: nothing listens there"):
+        Dask(address).prepare()  # the default timeout, 10 s: not waited for
+    assert time.perf_counter() - start < 1.0
+    done = _cli(tmp_path, "--scheduler", address)
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "connection refused" in lines[0], done.stderr
+
+
+def test_the_scheduler_timeout_is_a_keyword_of_run_sweep(tmp_path, http_port):
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=r"no Dask handshake within 0.5 s"):
+        run_sweep(_sweep(), tmp_path, scheduler=f"tcp://127.0.0.1:{http_port}",
+                  scheduler_timeout=0.5)
+    assert time.perf_counter() - start < 0.5 + 5.0  # its timeout, plus a loaded machine
+    assert not (tmp_path / "records").exists()
+    with pytest.raises(ValueError, match=r"`scheduler_timeout` must be positive and finite, "
+                                         r"got -1.0"):
+        run_sweep(_sweep(), tmp_path, scheduler="local", scheduler_timeout=-1)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--scheduler", "local", "--scheduler-timeout", "0"], "'0' is not allowed; allowed: "
+                                                           "seconds > 0"),
+    (["--scheduler-timeout", "5"], "`--scheduler-timeout` = 5 is not allowed without "
+                                   "--scheduler"),
+])
+def test_bad_scheduler_timeout_is_one_line(tmp_path, capsys, args, words):
+    (tmp_path / "six.toml").write_text(SIX)
+    assert main(["sweep", str(tmp_path / "six.toml"), "--out", str(tmp_path / "o"),
+                 *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("hertzshock: error: ") and "\n" not in err and words in err, err
