@@ -401,7 +401,7 @@ class Dask:
                 raise self._refuse(f"no connection within {self.timeout:g} s") from None
             except (OSError, ValueError) as exc:
                 raise self._refuse(getattr(exc, "strerror", None) or str(exc)) from None
-        why = _handshake(self.scheduler, max(0.1, deadline - time.monotonic()))
+        why = _handshake(self.scheduler, max(0.1, deadline - time.monotonic()), self.timeout)
         if why is not None:
             raise self._refuse(why)
 
@@ -507,13 +507,15 @@ class Dask:
             quiet.setLevel(level)
 
 
-def _handshake(address: str, timeout: float) -> str | None:
+def _handshake(address: str, timeout: float, said: float) -> str | None:
     """None if ``address`` completes Dask's handshake within ``timeout`` seconds, else
-    why not.  Run on a thread of its own with its own event loop (the caller may have
-    one running), given up after ``timeout``: it never keeps the caller waiting longer."""
+    why not (``said``: the timeout as the user gave it, for the message).  Run on a
+    thread of its own with its own event loop (the caller may have one running), given
+    up after ``timeout``: it never keeps the caller waiting longer."""
     import asyncio
 
     outcome: list[str | None] = []
+    late = f"no Dask handshake within {said:g} s: not a Dask scheduler?"
 
     async def shake():
         from distributed.comm import connect
@@ -528,7 +530,7 @@ def _handshake(address: str, timeout: float) -> str | None:
             asyncio.run(asyncio.wait_for(shake(), timeout))
             outcome.append(None)
         except TimeoutError:
-            outcome.append(f"no Dask handshake within {timeout:.3g} s: not a Dask scheduler?")
+            outcome.append(late)
         except Exception as exc:  # noqa: BLE001 - anything but a handshake is a refusal
             outcome.append(f"not a Dask scheduler: {type(exc).__name__}: "
                            f"{str(exc).splitlines()[0] if str(exc) else ''}".rstrip(": "))
@@ -536,9 +538,7 @@ def _handshake(address: str, timeout: float) -> str | None:
     thread = threading.Thread(target=attempt, name="hertzshock-dask-handshake", daemon=True)
     thread.start()
     thread.join(timeout + 1.0)
-    if not outcome:
-        return f"no Dask handshake within {timeout:.3g} s: not a Dask scheduler?"
-    return outcome[0]
+    return outcome[0] if outcome else late
 
 
 def make_executor(workers: int | None = None, scheduler: str | None = None, *,

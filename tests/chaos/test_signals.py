@@ -53,8 +53,8 @@ def _as_from_a_shell(ignore=()):
 class Child:
     """One command line in a session of its own; killed with its session at the end."""
 
-    def __init__(self, tmp: Path, *args, ignore=()):
-        env = {**os.environ, "PYTHONPATH": str(ROOT), "TQDM_DISABLE": "1"}
+    def __init__(self, tmp: Path, *args, ignore=(), root: Path = ROOT):
+        env = {**os.environ, "PYTHONPATH": str(root), "TQDM_DISABLE": "1"}
         self.proc = subprocess.Popen([sys.executable, "-m", "compare.cli", *map(str, args)],
                                      cwd=tmp, env=env, stdout=subprocess.PIPE,
                                      stderr=subprocess.PIPE, text=True,
@@ -246,3 +246,55 @@ def test_a_signal_stops_a_sweep_with_complete_summaries(children, tmp_path, exec
     assert stored < 140
     assert staging(tmp_path) == [] and not (tmp_path / ".out.lock").exists()
     _session_empty(child)
+
+
+@pytest.mark.slow
+def test_how_fast_the_workers_stop_on_ctrl_c(children, tmp_path):
+    """Ctrl-C to the process group (a terminal's) while a sweep computes on two pool
+    workers and on a LocalCluster of two: seconds until the workers are gone, until the
+    command exits (its summaries written), and the lines on stderr; medians of
+    :data:`ROUNDS` interleaved rounds.  ``HERTZSHOCK_BEFORE``, a checkout of another
+    version, runs the same trials side by side (docs/robustness.md, "Signals")."""
+    trees = {"this": ROOT}
+    if os.environ.get("HERTZSHOCK_BEFORE"):
+        trees["before"] = Path(os.environ["HERTZSHOCK_BEFORE"]).resolve()
+    executors = {"pool": ["--workers", "2"],
+                 "dask-local": ["--workers", "2", "--scheduler", "local"]}
+    found: dict = {}
+    for i in range(ROUNDS):
+        for executor, args in executors.items():
+            for tree, root in trees.items():
+                tmp = tmp_path / f"{tree}-{executor}-{i}"
+                tmp.mkdir()
+                (tmp / "many.toml").write_text(MANY)
+                child = children(tmp, "sweep", "many.toml", "--out", "out", *args, "-q",
+                                 root=root)
+                assert wait_for(lambda out=tmp / "out": _stored(out) >= 1, 600, step=0.02)
+                workers = set(session_processes(child.proc.pid)) - {child.proc.pid}
+                child.signal(signal.SIGINT, group=True)
+                gone = None
+                while child.proc.poll() is None:
+                    if gone is None and not set(session_processes(child.proc.pid)) & workers:
+                        gone = time.monotonic() - child.sent
+                    time.sleep(0.02)
+                code, _, err = child.finish()
+                ended = time.monotonic() - child.sent
+                found.setdefault((tree, executor), []).append(
+                    (gone if gone is not None else ended, ended, len(err.splitlines()),
+                     "Traceback" in err, code))
+    import statistics
+
+    print(f"\n{'tree':<8} {'executor':<11} {'workers gone s':>15} {'exit s':>8} "
+          f"{'stderr lines':>13} {'tracebacks':>11} exit codes")
+    for (tree, executor), rows in found.items():
+        gone, ended, lines, tb, codes = zip(*rows, strict=True)
+        print(f"{tree:<8} {executor:<11} {statistics.median(gone):>15.2f} "
+              f"{statistics.median(ended):>8.2f} {statistics.median(lines):>13g} "
+              f"{sum(tb):>11} {sorted(set(codes))}")
+    for executor in executors:
+        for gone, _, lines, tb, code in found[("this", executor)]:
+            assert gone <= GONE_SECONDS and lines == 1 and not tb and code == 130
+
+
+#: Interleaved rounds of the measurement above.
+ROUNDS = 3

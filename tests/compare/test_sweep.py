@@ -499,4 +499,5 @@ def test_bad_scheduler_timeout_is_one_line(tmp_path, capsys, args, words):
     assert main(["sweep", str(tmp_path / "six.toml"), "--out", str(tmp_path / "o"),
                  *args]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.startswith("hertzshock: error: ") and "\n" not in err and words in err, err
+    assert err.startswith("hertzshock") and ": error: " in err, err  # sweep's parser, or
+    assert "\n" not in err and words in err, err                    # the command's check
