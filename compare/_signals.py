@@ -13,6 +13,10 @@ Exit codes follow the shell's convention, 128 + the signal's number: 130 (SIGINT
 (SIGTERM), 129 (SIGHUP). A signal ignored when the process started (``SIG_IGN``
 inherited: a background job of a non-interactive shell, ``nohup``) stays ignored.
 
+:func:`held` lets a short step finish before the stop (a record on disk, the summaries
+that must agree with the records). A stop raised where Python cannot propagate it (a
+callback from C, a ``__del__``: "Exception ignored") is raised again at once, not lost.
+
 :func:`quiet_children` starts helper processes (pool workers, Dask's, the reaper) with
 SIGINT and SIGHUP blocked: a terminal sends those to its whole process group, and they
 are the sweep's to handle (it stops its workers itself), not the workers'.
