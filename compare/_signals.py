@@ -123,12 +123,24 @@ def _exit_now(signum, frame):
     os._exit(exit_code(signum))
 
 
-def is_entry(module_name: str) -> bool:
+def is_entry(module_name: str, depth: int = 1) -> bool:
     """Whether the module ``module_name`` being imported is this program's entry point:
-    run as ``python -m`` (``"__main__"``) or imported by the ``hertzshock`` console
-    script (the program's file is named so)."""
-    return module_name == "__main__" or os.path.basename(sys.argv[0] if sys.argv else "") in (
-        PROG, f"{PROG}.exe")
+    run as ``python -m`` (``"__main__"``), or imported by the main program's own code
+    (``__name__ == "__main__"``) when that is the ``hertzshock`` console script.  Not in
+    a worker process of multiprocessing, which runs the parent's program again under
+    the name ``"__mp_main__"`` (and with the parent's ``sys.argv``); not for a test or a
+    library importing it.  ``depth``: the frames between this call and the module's
+    code."""
+    if module_name == "__main__":
+        return True
+    if os.path.basename(sys.argv[0] if sys.argv else "") not in (PROG, f"{PROG}.exe"):
+        return False
+    frame = sys._getframe(depth + 1).f_back  # the module's code -> the import machinery
+    while frame is not None and (frame.f_code.co_filename.startswith("<frozen ")
+                                 or frame.f_globals.get("__name__", "").startswith(
+                                     ("importlib", "compare"))):
+        frame = frame.f_back
+    return frame is not None and frame.f_globals.get("__name__") == "__main__"
 
 
 def early(module_name: str) -> bool:
@@ -136,7 +148,7 @@ def early(module_name: str) -> bool:
     program's entry (:func:`is_entry`), a stop signal ends the process at once, in one
     line and with its exit code, until :func:`stopping` takes over; True if installed.
     Any other importer (a test, a library) is left alone."""
-    if not is_entry(module_name):
+    if not is_entry(module_name, depth=2):
         return False
     return bool(_install(_exit_now))
 

@@ -298,7 +298,7 @@ def _sigint_as_from_a_shell():
 
 
 def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
-    path = tmp_path / "many.toml"
+    path = tmp_path / "many.toml"  # the sweep "six": its name begins each progress bar line
     # 140 points: far more than finish between the second record and the signal, even
     # when warm workers finish a point in a fraction of a second
     path.write_text(SIX.replace("[1.5, 2.0, 3.0]", "[1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0]")
@@ -315,6 +315,8 @@ def test_cli_ctrl_c_stops_cleanly_and_keeps_finished_points(tmp_path):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "run the same command again to resume" in err and "Traceback" not in err
+    said = [line for line in err.strip().splitlines() if not line.startswith("six")]
+    assert len(said) == 1, err  # beside the progress bar, nothing from the stopped workers
     stored = list(out.glob("records/[!.]*.json"))
     assert 2 <= len(stored) < 140
     assert all(RecordStore(out).read(p.stem)[0] is not None for p in stored)
