@@ -6,7 +6,8 @@ outputs wanted) spans points; :func:`run_sweep` computes each one on an executor
 per point atomically, keyed by the point's content (:mod:`.records`), so that running
 it again computes only what is missing, and writes the summaries (:mod:`.summary`).
 The command line: ``hertzshock sweep SWEEP.toml --out DIR [--workers N]
-[--scheduler ADDRESS|local]``.  See docs/sweeps.md.
+[--scheduler ADDRESS|local] [--scheduler-timeout SECONDS]``.  Ctrl-C, SIGTERM and SIGHUP
+stop a sweep cleanly (its summaries written; compare._signals).  See docs/sweeps.md.
 """
 
 from __future__ import annotations
