@@ -94,6 +94,23 @@ def children():
         child.cleanup()
 
 
+def worker_processes(main: int) -> set[int]:
+    """The live worker processes of the command ``main``: those the fork server forked
+    (pool workers; their parent is not ``main``) and Dask's spawned ones; not the fork
+    server, the resource tracker or the reaper, which end with ``main``."""
+    found = set()
+    for pid in session_processes(main):
+        try:
+            stat = Path(f"/proc/{pid}/stat").read_text()
+            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
+        except OSError:
+            continue
+        ppid = int(stat[stat.rindex(")") + 2:].split()[1])
+        if pid != main and (ppid != main or b"spawn_main" in cmdline):
+            found.add(pid)
+    return found
+
+
 def _one_clean_line(err: str) -> str:
     lines = err.strip().splitlines()
     assert "Traceback" not in err and len(lines) == 1, err
@@ -233,11 +250,11 @@ def test_a_signal_stops_a_sweep_with_complete_summaries(children, tmp_path, exec
     else:
         assert wait_for(lambda: _stored(out) >= 1, 600, step=0.02)
     assert child.proc.poll() is None
-    workers = set(session_processes(child.proc.pid)) - {child.proc.pid}
+    workers = worker_processes(child.proc.pid)
     child.signal(signum, group=group)
     # the workers are stopped at once (the summaries may take longer: they are written)
-    assert wait_for(lambda: not set(session_processes(child.proc.pid)) & workers
-                    or child.proc.poll() is not None, GONE_SECONDS, step=0.05)
+    assert wait_for(lambda: not worker_processes(child.proc.pid) & workers,
+                    GONE_SECONDS, step=0.05)
     code, _, err = child.finish()
     assert code == 128 + signum
     line = _one_clean_line(err)
@@ -270,11 +287,12 @@ def test_how_fast_the_workers_stop_on_ctrl_c(children, tmp_path):
                 child = children(tmp, "sweep", "many.toml", "--out", "out", *args, "-q",
                                  root=root)
                 assert wait_for(lambda out=tmp / "out": _stored(out) >= 1, 600, step=0.02)
-                workers = set(session_processes(child.proc.pid)) - {child.proc.pid}
+                workers = worker_processes(child.proc.pid)
+                assert workers
                 child.signal(signal.SIGINT, group=True)
                 gone = None
                 while child.proc.poll() is None:
-                    if gone is None and not set(session_processes(child.proc.pid)) & workers:
+                    if gone is None and not worker_processes(child.proc.pid) & workers:
                         gone = time.monotonic() - child.sent
                     time.sleep(0.02)
                 code, _, err = child.finish()
