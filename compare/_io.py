@@ -171,6 +171,11 @@ def _link(src: Path, dst: Path) -> None:
             shutil.copy2(src, dst)
 
 
+#: The temporary names of :func:`atomic_path` (``.<name>.<8 random characters><suffix>``,
+#: :func:`tempfile.mkstemp`'s): a file being written, or one a killed writer left.
+_TEMPORARY = re.compile(r"\..+\.[a-z0-9_]{8}(\.[^.]+)?")
+
+
 def _link_tree(src: Path, dst: Path) -> None:
     """``dst`` a copy of the tree ``src`` made of hard links (a copy where links fail)."""
     if not src.is_dir() or src.is_symlink():
@@ -180,7 +185,7 @@ def _link_tree(src: Path, dst: Path) -> None:
         rel = Path(folder).relative_to(src)
         (dst / rel).mkdir(parents=True, exist_ok=True)
         for name in names + [d for d in dirs if (Path(folder) / d).is_symlink()]:
-            if name.startswith("."):  # a record being written: not part of the set
+            if _TEMPORARY.fullmatch(name):  # a file being written: not part of the set
                 continue
             _link(Path(folder) / name, dst / rel / name)
 

@@ -410,3 +410,14 @@ def test_plot_of_a_sweep_folder_with_a_bad_sweep_json_is_one_line(tmp_path, caps
     assert main(["plot", str(out), "--out", str(tmp_path / "again")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "sweep.json" in err[0] and "Traceback" not in err[0]
+
+
+def test_a_hidden_file_inside_a_carried_tree_is_kept_but_not_a_temporary_one(tmp_path):
+    out = tmp_path / "out"
+    _io.write_folder(out, NEW, keep=("records",), kind="sweep")
+    (out / "records").mkdir()
+    (out / "records" / "r.json").write_text("{}")
+    (out / "records" / ".my-notes").write_text("mine")
+    (out / "records" / ".r.json.abcd1234.json").write_text("half")  # a killed write's
+    _io.write_folder(out, NEW, keep=("records",), kind="sweep")
+    assert sorted(p.name for p in (out / "records").iterdir()) == [".my-notes", "r.json"]
