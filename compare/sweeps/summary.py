@@ -20,7 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["check_manifest", "figures", "point_rows", "score_rows", "score_variables",
+__all__ = ["figures", "point_rows", "score_rows", "score_variables",
            "to_csv", "to_dataset"]
 
 #: The scene values every summary row carries, whatever the axes.
@@ -221,46 +221,3 @@ def figures(rows: Sequence[dict], srows: Sequence[dict], axis_columns: Sequence[
     from ..figures import summary_figures
 
     return summary_figures(rows, srows, axis_columns, title=title)
-
-
-#: The keys of ``sweep.json`` a reader uses, and the type each must have (the engine's
-#: ``SweepResult.manifest`` writes them; a key that is absent takes its default).
-MANIFEST_TYPES = {"name": str, "description": str, "source": str, "mode": str,
-                  "axes": dict, "points": int, "unique": int, "stored": int,
-                  "computed": int, "reused": int, "failed": int, "reruns": int,
-                  "interrupted": bool, "corrupt": list, "executor": str,
-                  "seconds": (int, float), "written": str, "versions": dict}
-_TYPE_WORDS = {str: "a string", dict: "an object", int: "an integer >= 0", bool: "true or false",
-               list: "a list", (int, float): "a number >= 0"}
-
-
-def check_manifest(manifest, path) -> dict:
-    """``manifest`` (the parsed ``sweep.json`` at ``path``) if it has the shape the
-    engine writes; else a :class:`compare.loading.LoadError` of one line naming the
-    file, the key, the value found and what is allowed (never a ``TypeError`` or
-    ``AttributeError`` of the reader)."""
-    from ..loading import LoadError
-
-    def refuse(key, value, allowed):
-        shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:57] + "..."
-        raise LoadError(f"{path}: `{key}` = {shown} is not allowed; allowed: {allowed} "
-                        "(sweep.json is written by `hertzshock sweep`; run it again)")
-
-    if not isinstance(manifest, dict):
-        shown = repr(manifest) if len(repr(manifest)) <= 60 else repr(manifest)[:57] + "..."
-        raise LoadError(f"{path}: holds {shown}, not an object; allowed: the JSON object "
-                        "`hertzshock sweep` writes (run it again)")
-    for key, kind in MANIFEST_TYPES.items():
-        if key not in manifest:
-            continue
-        value = manifest[key]
-        ok = isinstance(value, kind) and (kind is bool or not isinstance(value, bool))
-        if ok and kind in (int, (int, float)):
-            ok = math.isfinite(value) and value >= 0
-        if not ok:
-            refuse(key, value, _TYPE_WORDS[kind])
-    for i, entry in enumerate(manifest.get("corrupt", [])):
-        if not (isinstance(entry, dict) and isinstance(entry.get("key"), str)
-                and isinstance(entry.get("why"), str)):
-            refuse(f"corrupt[{i}]", entry, 'an object {"key": "<point key>", "why": "<reason>"}')
-    return manifest

@@ -581,8 +581,7 @@ def test_align_names_an_argument_that_is_not_a_run_or_a_field():
 ])
 def test_a_sweep_manifest_of_the_wrong_shape_is_refused_naming_the_file_and_key(
         manifest, words):
-    from compare.loading import LoadError
-    from compare.sweeps.summary import check_manifest
+    from compare.loading import LoadError, check_manifest
 
     with pytest.raises(LoadError) as info:
         check_manifest(manifest, "out/sweep.json")
@@ -593,8 +592,8 @@ def test_a_sweep_manifest_of_the_wrong_shape_is_refused_naming_the_file_and_key(
 def test_the_manifest_a_sweep_writes_passes_its_check(tmp_path):
     import json
 
+    from compare.loading import check_manifest
     from compare.sweeps import run_sweep
-    from compare.sweeps.summary import check_manifest
 
     sweep = Sweep.from_toml('base = "fig3a"\n[axes]\n"material.p" = [1.5]\n')
     run_sweep(sweep, tmp_path / "out", workers=1)
