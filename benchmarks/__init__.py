@@ -55,6 +55,10 @@ TOOLS = {
     "refusals": Tool(module="benchmarks.refusals",
                      summary="every refused input from the command line: exit code, "
                              "message, wall time, peak RSS (docs/robustness.md)"),
+    "cost-bound": Tool(module="benchmarks.cost_bound",
+                       summary="the cost estimate against the measured peak RSS and wall "
+                               "time of every built-in scene, sweep and reproduce --quick "
+                               "(docs/robustness.md)"),
     "regression-data": Tool(module="benchmarks.regression_cases",
                             summary="rebuild the stored results of tests/regression"),
 }

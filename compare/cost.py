@@ -1,40 +1,73 @@
 """What a plan will cost, estimated before anything runs, and the budgets it must fit.
 
 :func:`estimate` turns a :class:`~compare.plan.Plan` into lattice steps, force
-evaluations, continuum cells, the size of the space-time record, the peak memory and a
-wall-time guess; :func:`check` refuses a plan over its :class:`Limits` with a
-:class:`BudgetError`, one line naming the key that drives the cost.
-:func:`compare.plan.plan` calls :func:`check` on every plan, so a scene that cannot
-finish is refused in milliseconds, before any array of its size exists.
+evaluations, continuum cells, the size of the space-time record, and upper bounds of
+the peak memory and the wall time of ``hertzshock run SCENE --out DIR`` (a fresh
+process: the imports, the plan, every lattice and continuum run over every sub-bead
+phase, the report's figures and files); :func:`check` refuses a plan over its
+:class:`Limits` with a :class:`BudgetError`, one line naming the key that drives the
+cost. :func:`compare.plan.plan` calls :func:`check` on every plan, so a scene that
+cannot finish is refused in milliseconds, before any array of its size exists.
 
-The lattice step is the one :func:`lattice.simulate` takes (:func:`lattice.resolve_step`:
-the integrator's safety fraction of its stability limit ``h omega_max``, or the scene's
-``dt``), computed on the real initial state when the chain has at most
-:data:`EXACT_SITES` beads and from the pulse's peak strain otherwise.  The wall time is
-``force evaluations x (contacts x per-contact cost + per-evaluation cost)``, the two
-costs measured once on the development machine (:data:`CALIBRATION`, see
-``docs/robustness.md``): a guess within a factor of a few, printed by ``--dry-run``,
-never used to refuse.
+The estimate is a sum of parts (:attr:`Cost.parts`), each modelled from the numbers
+the plan resolved, nothing run: the libraries a run loads (:data:`BASE`), the chain's
+arrays and its snapshots, the space-time record and the report's copies of it, the
+space-time figure (:data:`FIGURE`), each continuum method's grids, time steps and
+compiled steppers (:data:`METHODS`). The lattice step is the one
+:func:`lattice.simulate` takes (:func:`lattice.resolve_step`: the integrator's safety
+fraction of its stability limit ``h omega_max``, or the scene's ``dt``), computed on
+the real initial state when the chain has at most :data:`EXACT_SITES` beads and from
+the pulse's peak strain otherwise. The memory parts are bytes any machine needs (the
+budget refuses against their sum); the seconds were calibrated on one machine
+(:data:`CALIBRATION`, ``docs/robustness.md``): an upper bound on an otherwise idle
+machine like it, printed by ``--dry-run``, never used to refuse.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 from .scene import SceneError
 
-__all__ = ["CALIBRATION", "DEFAULT_LIMITS", "BudgetError", "Cost", "Limits", "check",
-           "estimate", "limits_of", "log_shock_time_floor", "shock_time_floor",
-           "speed_floor"]
+__all__ = ["BASE", "CALIBRATION", "DEFAULT_LIMITS", "FIGURE", "METHODS", "BudgetError", "Cost",
+           "Limits", "check", "estimate", "limits_of", "log_shock_time_floor",
+           "shock_time_floor", "speed_floor", "total"]
 
 #: Chains up to this many beads get their step from the real initial state (about 10 MB).
 EXACT_SITES = 100_000
-#: Seconds per (force evaluation x contact) and per force evaluation, measured with
-#: Verlet on 200-20000 beads (Intel Xeon @ 2.00GHz, 2 cores, shared): the compiled
-#: kernel (integer and half-integer p up to 16) and numpy's power (any other p).
+#: Seconds per (force evaluation x contact) and per force evaluation of the lattice:
+#: the compiled kernel (integer and half-integer p up to 16) and numpy's power (any
+#: other p), and per continuum cell and step of a method without its own entry in
+#: :data:`METHODS`. Measured with Verlet on 200-20000 beads (Intel Xeon @ 2.00GHz),
+#: checked against the built-in scenes on an AMD EPYC (docs/robustness.md): upper bounds
+#: there by a factor of 2 to 3.
 CALIBRATION = {"compiled": (35e-9, 0.5e-6), "general": (55e-9, 40e-6),
-               "continuum_cell_step": 50e-9}
+               "continuum_cell_step": 250e-9}
+#: What every ``hertzshock run`` holds and spends whatever its size: numpy, numba,
+#: scipy, the continuum's registry, matplotlib and xarray loaded, the kernels read from
+#: numba's cache, the report's pages and its fixed figures (337 to 366 MiB and 3.3 to
+#: 4.5 s for the smallest built-in scenes, measured; docs/robustness.md), with a margin.
+BASE = {"memory": 450 * 2**20, "seconds": 4.5, "figure_seconds": 1.0}
+#: The names of the two parts of :attr:`Cost.parts` that a sweep's point does without (it
+#: writes no report) and that every run shares (:func:`total`).
+LIBRARIES, FIGURES = "the libraries a run loads", "the report's figures"
+#: The space-time figure (matplotlib's ``pcolormesh`` rendered to PNG): bytes and seconds
+#: per record value (measured: 108-182 B and 0.65-1 us a value, 9e4 to 9e6 values).
+FIGURE = {"bytes": 128.0, "seconds": 2e-6}
+#: Continuum methods measured on the built-in scenes: seconds per cell and step (or per
+#: cell and output time for an exact method, whose cost is "samples"); right-hand sides
+#: are counted in the step. Steppers compiled per run (py-pde's: one per distinct step,
+#: off the clock but not off the wall) add ``compile`` seconds and ``compile_bytes``
+#: each.
+METHODS = {
+    "characteristics": {"cell_step": 20e-6},
+    "lax_oleinik": {"cell_step": 20e-6},
+    "psystem_fv": {"cell_step": 150e-9},
+    "longwave_pypde": {"cell_step": 250e-9, "compile": 8.0, "compile_bytes": 48 * 2**20},
+    "pypde": {"cell_step": 250e-9, "compile": 8.0, "compile_bytes": 48 * 2**20},
+}
 _BYTES = 8  # float64
 
 
@@ -84,11 +117,14 @@ class Cost:
     cells : float
         Continuum cells over every method.
     memory_bytes : float
-        Peak memory of the run.
+        Upper bound of the run's peak memory (resident set).
     seconds : float
-        Wall-time guess (lattice and continuum).
+        Upper bound of the run's wall time on a machine like the calibration's.
     drivers : dict
         Cost -> the scene key that drives it (``"steps"``, ``"memory"``).
+    parts : dict
+        What the run spends, part by part: name -> (bytes, seconds); ``memory_bytes``
+        and ``seconds`` are their sums.
     """
 
     beads: int = 0
@@ -104,9 +140,18 @@ class Cost:
     memory_bytes: float = 0.0
     seconds: float = 0.0
     drivers: dict | None = None
+    parts: dict | None = None
+
+    def dominant(self, index: int) -> tuple[str, float]:
+        """The largest part of the memory (``index`` 0) or of the wall time (1): (its
+        name, its size)."""
+        parts = self.parts or {"the run": (self.memory_bytes, self.seconds)}
+        name = max(parts, key=lambda k: parts[k][index])
+        return name, parts[name][index]
 
     def describe(self) -> str:
-        """One line for ``--dry-run``."""
+        """One line for ``--dry-run``: the sizes, then the two bounds and the part that
+        dominates each."""
         parts = [f"{self.beads} beads"]
         if self.integrator is not None:
             dt = "adaptive" if self.dt is None else f"dt = {self.dt:.3g}"
@@ -116,7 +161,13 @@ class Cost:
             parts.append(f"record {self.record_rows:.3g} rows ({_size(self.record_bytes)})")
         if self.cells:
             parts.append(f"{self.cells:.3g} continuum cells")
-        parts += [f"memory {_size(self.memory_bytes)}", f"about {_seconds(self.seconds)}"]
+        mem, mem_part = self.dominant(0)
+        parts.append(f"memory <= {_size(self.memory_bytes)} (dominated by {mem}: "
+                     f"{_size(mem_part)})")
+        if self.seconds:
+            wall, wall_part = self.dominant(1)
+            parts.append(f"wall <= {_seconds(self.seconds)} (dominated by {wall}: "
+                         f"{_seconds(wall_part)})")
         return "cost: " + ", ".join(parts) + " (estimated before running)"
 
 
@@ -231,6 +282,84 @@ def _peak_floor(scene) -> float:
     return 0.0
 
 
+def _speed(scene) -> float:
+    """An upper bound of the continuum's characteristic speed ``phi`` over the states a
+    run reaches: the initial ones, twice the amplitude (the long-wave model's bound for
+    dispersive overshoots) and, for ``p < 1`` (speed falling with the strain), the floor
+    ``theta a`` or zero strain; 1 where none is finite."""
+    d0, p, ini = scene.delta0, scene.p, scene.initial
+    top = max(abs(ini["a"]), abs(ini.get("right", 0.0)))
+    ys = [ini["a"], ini.get("right", 0.0), 2.0 * top, 0.0,
+          (scene.outputs["theta"] or 1e-3) * abs(ini["a"])]
+    speeds = []
+    for y in ys:
+        x = d0 + y
+        if x > 0:
+            log_phi = 0.5 * math.log(p) + 0.5 * (p - 1) * math.log(x)
+            if log_phi < 700.0:
+                speeds.append(math.exp(log_phi))
+    return max(speeds, default=1.0)
+
+
+def _intervals(times) -> int:
+    """Distinct stepping intervals of a fixed-step run to ``times`` (one compiled stepper
+    each, at most)."""
+    t_now, n = 0.0, 0
+    for t in times:
+        if t > t_now:
+            n, t_now = n + 1, t
+    return n
+
+
+def _continuum_parts(pl, contacts: int, record_rows: float) -> tuple[dict, float, float]:
+    """Each continuum method's (bytes, seconds) over the plan's phases (name -> part),
+    the cells over every method and the bytes of their fields."""
+    from continuum.solve import SOLVERS  # a plan with continuum jobs has loaded it
+
+    s = pl.scene
+    phases = max(1, int(pl.phases))
+    onset = "onset" in pl.scores and pl.record is not None
+    parts, cells, field_bytes = {}, 0.0, 0.0
+    speed = _speed(s)
+    for method, times in pl.continuum.items():
+        cls = SOLVERS[method]
+        opts = s.solvers[method]
+        per_site = opts.get("cells_per_site") or cls.default_cells_per_site
+        n = float(per_site * contacts)
+        cells += n
+        # strain, velocity and the aligned copy per stored time, and the grid's arrays
+        fields = phases * 3.0 * n * len(times) * _BYTES + 8.0 * n * _BYTES
+        if onset:  # solved at every record time (an exact method at every 8th first)
+            fields += (1.0 if not cls.exact else 0.25) * 2.0 * n * record_rows * _BYTES
+        field_bytes += fields
+        model = METHODS.get(method, {})
+        per = model.get("cell_step", CALIBRATION["continuum_cell_step"])
+        end = max(times, default=0.0)
+        if cls.cost == "steps":
+            cfl = opts.get("cfl") or getattr(cls, "cfl", None) or 0.5
+            dx = s.eps / per_site
+            steps = end * speed / (cfl * dx) + len(times)
+            if onset:
+                steps += record_rows
+        else:  # exact: each cell at each stored time
+            steps = len(times) + (record_rows if onset else 0.0)
+        seconds = phases * n * steps * per
+        compiles = phases * _intervals(times) if "compile" in model else 0
+        seconds += compiles * model.get("compile", 0.0)
+        memory = fields + compiles * model.get("compile_bytes", 0.0)
+        what = f"{n:.3g} cells x {steps:.3g} steps x {phases} phases"
+        if compiles:
+            what += f", {compiles} compiled steppers"
+        parts[f"continuum {method} ({what})"] = (memory, seconds)
+    return parts, cells, field_bytes
+
+
+def _figures(pl) -> int:
+    """The report's figures: profiles, space-time, scores (each when it has data)."""
+    return (bool(pl.snapshot_times) + (pl.record is not None)
+            + bool(pl.scores and pl.continuum))
+
+
 def estimate(pl, limits: Limits | None = None, bound: bool = False) -> Cost:
     """The :class:`Cost` of the plan ``pl`` (nothing is run; milliseconds).
 
@@ -250,7 +379,7 @@ def estimate(pl, limits: Limits | None = None, bound: bool = False) -> Cost:
     contacts = beads + 1
     drivers = {}
     name = dt = None
-    steps = fevals = seconds = 0.0
+    steps = fevals = 0.0
     rows = 0.0
     snaps = len(pl.snapshot_times)
     # memory first: its refusal must come before any array of the chain's size exists
@@ -259,31 +388,38 @@ def estimate(pl, limits: Limits | None = None, bound: bool = False) -> Cost:
     if pl.record:
         rows = math.floor(pl.lattice_end / pl.record) + 1
     record_bytes = rows * contacts * _BYTES
-    cells, cell_steps, grid_bytes = 0.0, 0.0, 0.0
-    for method, times in pl.continuum.items():
-        from continuum.solve import SOLVERS  # a plan with continuum jobs has loaded it
-
-        cls = SOLVERS[method]
-        per_site = s.solvers[method].get("cells_per_site") or cls.default_cells_per_site
-        n = per_site * contacts
-        cells += n
-        grid_bytes += 3.0 * n * len(times) * _BYTES + 8.0 * n * _BYTES
-        if cls.cost == "steps":  # time stepping; "samples": no steps, cells x times
-            cell_steps += n * (max(times) / (s.eps / per_site)) * 4  # CFL ~ 1/2, speed ~ 2
-    memory = grid_bytes + state_bytes + 2.0 * (snap_bytes + record_bytes)  # report copies
-    biggest = max((("record", 2.0 * record_bytes), ("snapshots", 2.0 * snap_bytes),
-                   ("chain", state_bytes), ("grids", grid_bytes)), key=lambda kv: kv[1])[0]
-    drivers["memory"] = {
-        "record": f"[outputs] resolution = {s.outputs['resolution']:g} (a record of "
-                  f"{rows:.3g} rows x {contacts} contacts)",
-        "snapshots": f"[outputs] profile_times ({snaps} profiles x {contacts} contacts)",
-        "chain": _sites_key(pl),
-        "grids": f"[solvers.<method>] cells_per_site ({cells:.3g} continuum cells)"}[biggest]
+    values = rows * contacts if pl.record is not None else 0.0
+    figures = _figures(pl)
+    parts = {
+        LIBRARIES: (float(BASE["memory"]), BASE["seconds"]),
+        "the chain": (state_bytes, 0.0),
+        "the snapshots": (2.0 * snap_bytes, 0.0),
+        # the run's buffer and its array, then the report's copy (fields.nc)
+        "the space-time record": (3.0 * record_bytes, 0.0),
+        f"{FIGURES} ({figures}; the space-time one of {values:.3g} values)": (
+            FIGURE["bytes"] * values,
+            figures * BASE["figure_seconds"] + FIGURE["seconds"] * values)}
+    method_parts, cells, grid_bytes = (_continuum_parts(pl, contacts, rows) if pl.continuum
+                                       else ({}, 0.0, 0.0))
+    parts.update(method_parts)
+    memory = sum(m for m, _ in parts.values())
+    keys = {
+        "the space-time record": f"[outputs] resolution = {s.outputs['resolution']:g} (a "
+                                 f"record of {rows:.3g} rows x {contacts} contacts)",
+        "the snapshots": f"[outputs] profile_times ({snaps} profiles x {contacts} contacts)",
+        "the chain": _sites_key(pl),
+        LIBRARIES: f"the libraries every run loads ({_size(BASE['memory'])})"}
+    biggest = max(parts, key=lambda k: parts[k][0])
+    drivers["memory"] = keys.get(biggest, keys["the space-time record"]
+                                 if biggest.startswith(FIGURES) else
+                                 f"[solvers.<method>] cells_per_site ({cells:.3g} "
+                                 "continuum cells)")
     cost = Cost(beads=beads, contacts=contacts, snapshots=snaps, record_rows=rows,
                 record_bytes=record_bytes, cells=cells, memory_bytes=memory,
-                drivers=drivers)
+                drivers=drivers, parts=parts)
     if not pl.lattice or (limits is not None and memory > limits.max_memory):
-        return cost
+        return dataclasses.replace(cost, seconds=sum(w for _, w in parts.values())
+                                   if not bound else 0.0)
     step = _lattice_step(pl, bound)
     if step is None:  # bound: no step known
         return cost
@@ -297,19 +433,52 @@ def estimate(pl, limits: Limits | None = None, bound: bool = False) -> Cost:
     else:
         steps = max(pl.lattice_end / dt, float(landings))
     fevals = steps * stages
+    seconds = 0.0
     if not bound:
         from lattice._kernels import P_GENERAL, exponent_mode
 
         per_contact, per_eval = CALIBRATION[
             "general" if exponent_mode(s.p)[0] == P_GENERAL else "compiled"]
-        seconds = fevals * (contacts * per_contact + per_eval)
-        seconds += cell_steps * CALIBRATION["continuum_cell_step"]
+        # the other phases run to the last scored time, with the same step
+        scored = max((max(ts, default=0.0) / s.eps for ts in pl.continuum.values()),
+                     default=0.0)
+        more = (max(1, int(pl.phases)) - 1) * stages * (
+            scored / dt if dt is not None else scored)
+        lattice = (fevals + more) * (contacts * per_contact + per_eval)
+        parts[f"the lattice ({fevals + more:.3g} force evaluations)"] = (0.0, lattice)
+        seconds = sum(w for _, w in parts.values())
     drivers["steps"] = (f"dt = {dt:.3g}" if dt is not None else "adaptive steps") + (
         f" set by {_stiffness_key(pl, 1 / math.sqrt(m_min))}, over {_end_key(pl)}")
     return Cost(beads=beads, contacts=contacts, integrator=name, dt=dt, steps=steps,
                 force_evaluations=fevals, snapshots=snaps, record_rows=rows,
                 record_bytes=record_bytes, cells=cells, memory_bytes=memory,
-                seconds=seconds, drivers=drivers)
+                seconds=seconds, drivers=drivers, parts=parts)
+
+
+def total(costs, keep: bool = False, report=False) -> Cost:
+    """The cost of the plans ``costs`` (their :class:`Cost`) run one after another in one
+    process, as a sweep on one worker or ``reproduce`` does: the libraries once, every
+    run's seconds, and the largest run's memory (``keep``: every run's, for results kept
+    until the end, as ``reproduce`` keeps its panels). ``report`` (one bool, or one per
+    cost): the run draws its report's figures; else (a sweep's point) they are left out.
+    """
+    costs = list(costs)
+    reports = [report] * len(costs) if isinstance(report, bool) else list(report)
+    memory, seconds = [], 0.0
+    for c, drawn in zip(costs, reports, strict=True):
+        parts = {k: v for k, v in (c.parts or {}).items()
+                 if k != LIBRARIES and (drawn or not k.startswith(FIGURES))}
+        memory.append(sum(m for m, _ in parts.values()))
+        seconds += sum(w for _, w in parts.values())
+    runs = sum(memory) if keep else max(memory, default=0.0)
+    parts = {LIBRARIES: (float(BASE["memory"]), BASE["seconds"]),
+             f"the {len(costs)} runs": (runs, seconds)}
+    return Cost(beads=max((c.beads for c in costs), default=0),
+                contacts=max((c.contacts for c in costs), default=0),
+                steps=sum(c.steps for c in costs),
+                force_evaluations=sum(c.force_evaluations for c in costs),
+                cells=sum(c.cells for c in costs), memory_bytes=BASE["memory"] + runs,
+                seconds=BASE["seconds"] + seconds, parts=parts)
 
 
 def limits_of(scene) -> Limits:
