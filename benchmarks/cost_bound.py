@@ -78,8 +78,10 @@ def reproduce_cost(quick: bool = True):
             sweep = sweep.thinned(2, **{"outputs.resolution": max(
                 sweep.base.outputs["resolution"], 1.0)})
         points += _sweep_costs(sweep)
+    # its figures: the two of Figs 3-4, and each sweep's own summary figure
     return total(panels + points, keep=True,
-                 report=[True] * len(panels) + [False] * len(points))
+                 report=[True] * len(panels) + [False] * len(points),
+                 figures=2 + len(SWEEPS))
 
 
 def cases(names: Sequence[str] | None = None) -> dict:

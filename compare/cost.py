@@ -48,8 +48,9 @@ CALIBRATION = {"compiled": (35e-9, 0.5e-6), "general": (55e-9, 40e-6),
 #: What every ``hertzshock run`` holds and spends whatever its size: numpy, numba,
 #: scipy, the continuum's registry, matplotlib and xarray loaded, the kernels read from
 #: numba's cache, the report's pages and its fixed figures (337 to 366 MiB and 3.3 to
-#: 4.5 s for the smallest built-in scenes, measured; docs/robustness.md), with a margin.
-BASE = {"memory": 450 * 2**20, "seconds": 4.5, "figure_seconds": 1.0}
+#: 4.5 s for the smallest built-in scenes, measured; docs/robustness.md), with a margin;
+#: each further run in the same process (a sweep's point) adds ``run_seconds``.
+BASE = {"memory": 450 * 2**20, "seconds": 5.5, "figure_seconds": 0.7, "run_seconds": 0.15}
 #: The names of the two parts of :attr:`Cost.parts` that a sweep's point does without (it
 #: writes no report) and that every run shares (:func:`total`).
 LIBRARIES, FIGURES = "the libraries a run loads", "the report's figures"
@@ -455,12 +456,15 @@ def estimate(pl, limits: Limits | None = None, bound: bool = False) -> Cost:
                 seconds=seconds, drivers=drivers, parts=parts)
 
 
-def total(costs, keep: bool = False, report=False) -> Cost:
+def total(costs, keep: bool = False, report=False, figures: int = 1) -> Cost:
     """The cost of the plans ``costs`` (their :class:`Cost`) run one after another in one
     process, as a sweep on one worker or ``reproduce`` does: the libraries once, every
-    run's seconds, and the largest run's memory (``keep``: every run's, for results kept
-    until the end, as ``reproduce`` keeps its panels). ``report`` (one bool, or one per
-    cost): the run draws its report's figures; else (a sweep's point) they are left out.
+    run's seconds and its bookkeeping (:data:`BASE` ``"run_seconds"``: the plan, the
+    shock times from the record, the point's record), the largest run's memory
+    (``keep``: every run's, for results kept until the end, as ``reproduce`` keeps its
+    panels) and the command's own report of ``figures`` figures. ``report`` (one bool, or
+    one per cost): the run draws its own report's figures; else (a sweep's point) they
+    are left out.
     """
     costs = list(costs)
     reports = [report] * len(costs) if isinstance(report, bool) else list(report)
@@ -469,16 +473,17 @@ def total(costs, keep: bool = False, report=False) -> Cost:
         parts = {k: v for k, v in (c.parts or {}).items()
                  if k != LIBRARIES and (drawn or not k.startswith(FIGURES))}
         memory.append(sum(m for m, _ in parts.values()))
-        seconds += sum(w for _, w in parts.values())
+        seconds += sum(w for _, w in parts.values()) + BASE["run_seconds"]
     runs = sum(memory) if keep else max(memory, default=0.0)
     parts = {LIBRARIES: (float(BASE["memory"]), BASE["seconds"]),
-             f"the {len(costs)} runs": (runs, seconds)}
+             f"the {len(costs)} runs": (runs, seconds),
+             f"{FIGURES} ({figures})": (0.0, figures * BASE["figure_seconds"])}
     return Cost(beads=max((c.beads for c in costs), default=0),
                 contacts=max((c.contacts for c in costs), default=0),
                 steps=sum(c.steps for c in costs),
                 force_evaluations=sum(c.force_evaluations for c in costs),
                 cells=sum(c.cells for c in costs), memory_bytes=BASE["memory"] + runs,
-                seconds=BASE["seconds"] + seconds, parts=parts)
+                seconds=sum(w for _, w in parts.values()), parts=parts)
 
 
 def limits_of(scene) -> Limits:

@@ -97,12 +97,14 @@ def test_total_takes_the_libraries_once_and_the_largest_run():
                       f"{FIGURES} (1)": (0.0, 1.0)})
     two = Cost(memory_bytes=BASE["memory"] + 30.0, seconds=BASE["seconds"] + 3.0,
                parts={LIBRARIES: (BASE["memory"], BASE["seconds"]), "run": (30.0, 3.0)})
-    swept = total([one, two])
+    bookkeeping = 2 * BASE["run_seconds"]
+    swept = total([one, two])  # a sweep's points draw no figure; the sweep draws one
     assert swept.memory_bytes == BASE["memory"] + 30.0
-    assert swept.seconds == BASE["seconds"] + 4.0  # a sweep's point draws no figure
-    kept = total([one, two], keep=True, report=True)
+    assert swept.seconds == pytest.approx(BASE["seconds"] + 4.0 + bookkeeping
+                                          + BASE["figure_seconds"])
+    kept = total([one, two], keep=True, report=True, figures=0)
     assert kept.memory_bytes == BASE["memory"] + 40.0
-    assert kept.seconds == BASE["seconds"] + 5.0
+    assert kept.seconds == pytest.approx(BASE["seconds"] + 5.0 + bookkeeping)
 
 
 def test_the_budget_refuses_what_the_libraries_alone_exceed():
