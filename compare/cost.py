@@ -83,8 +83,10 @@ class Limits:
     Attributes
     ----------
     max_memory : int
-        Bytes the run may hold at once (arrays of the chain, its snapshots and record,
-        the continuum fields, twice over for the report's copies).
+        Bytes the run may hold at once: the peak resident set of the process, refused
+        against the estimate (:attr:`Cost.memory_bytes`: the libraries, the chain, its
+        snapshots and record and the report's copies, the space-time figure, the
+        continuum fields and compiled steppers).
     max_steps : int
         Lattice time steps.
     """
@@ -336,19 +338,22 @@ def _continuum_parts(pl, contacts: int, record_rows: float) -> tuple[dict, float
         model = METHODS.get(method, {})
         per = model.get("cell_step", CALIBRATION["continuum_cell_step"])
         end = max(times, default=0.0)
+        # the onset's run (phase 0) goes to the record's end, landing on every row
+        onset_end = s.eps * pl.lattice_end if onset else 0.0
+        onset_rows = record_rows if onset else 0.0
         if cls.cost == "steps":
             cfl = opts.get("cfl") or getattr(cls, "cfl", None) or 0.5
-            dx = s.eps / per_site
-            steps = end * speed / (cfl * dx) + len(times)
-            if onset:
-                steps += record_rows
+            rate = speed / (cfl * s.eps / per_site)  # steps per unit of continuum time
+            steps = end * rate + len(times)
+            extra = onset_end * rate + onset_rows if onset else 0.0
         else:  # exact: each cell at each stored time
-            steps = len(times) + (record_rows if onset else 0.0)
-        seconds = phases * n * steps * per
+            steps, extra = float(len(times)), onset_rows
+        seconds = (phases * steps + extra) * n * per
         compiles = phases * _intervals(times) if "compile" in model else 0
         seconds += compiles * model.get("compile", 0.0)
         memory = fields + compiles * model.get("compile_bytes", 0.0)
-        what = f"{n:.3g} cells x {steps:.3g} steps x {phases} phases"
+        unit = "steps" if cls.cost == "steps" else "times"
+        what = f"{n:.3g} cells x {steps:.3g} {unit} x {phases} phases"
         if compiles:
             what += f", {compiles} compiled steppers"
         parts[f"continuum {method} ({what})"] = (memory, seconds)
@@ -400,7 +405,7 @@ def estimate(pl, limits: Limits | None = None, bound: bool = False) -> Cost:
         f"{FIGURES} ({figures}; the space-time one of {values:.3g} values)": (
             FIGURE["bytes"] * values,
             figures * BASE["figure_seconds"] + FIGURE["seconds"] * values)}
-    method_parts, cells, grid_bytes = (_continuum_parts(pl, contacts, rows) if pl.continuum
+    method_parts, cells, _ = (_continuum_parts(pl, contacts, rows) if pl.continuum
                                        else ({}, 0.0, 0.0))
     parts.update(method_parts)
     memory = sum(m for m, _ in parts.values())

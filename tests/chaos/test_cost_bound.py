@@ -6,9 +6,11 @@ The memory band ``[estimate / 3, estimate]`` is asserted as it is (the memory bu
 refuses against the estimate, so it must hold). The wall time's bound is the idle
 machine's: on a shared machine a process gets about ``cores / load`` of a core, so the
 upper bound is asserted on the wall time over ``max(1, load / cores)``, with 1.5 more
-for the load's drift during the run; the CPU time (user + system), which the load does
-not stretch, is asserted under the estimate as it is. The wall's lower bound is asserted
-as it is in the slow test (load only makes a run slower).
+for the load's drift during the run. The CPU time (user + system), which the run queue
+does not stretch, still grows with the load (shared caches: ``fig1b`` took 4.4 s at a
+load of 1.4 and 6.7 s at 14 on this 2-core machine), so it is asserted under the
+estimate with the same 1.5. The wall's lower bound is asserted as it is in the slow
+test (load only makes a run slower).
 """
 
 from __future__ import annotations
@@ -53,7 +55,7 @@ def _memory_band(cost, run):
 def test_a_quick_scene_stays_within_its_estimate(tmp_path, name):
     cost, run, stretch = _measured(tmp_path, name)
     _memory_band(cost, run)
-    assert run["cpu"] <= cost.seconds, (run["cpu"], cost.seconds)
+    assert run["cpu"] <= cost.seconds * DRIFT, (run["cpu"], cost.seconds)
     assert run["seconds"] <= cost.seconds * stretch * DRIFT, (run["seconds"], cost.seconds,
                                                                stretch)
 
@@ -63,7 +65,7 @@ def test_a_quick_scene_stays_within_its_estimate(tmp_path, name):
 def test_a_heavy_command_stays_within_its_estimate(tmp_path, name):
     cost, run, stretch = _measured(tmp_path, name)
     _memory_band(cost, run)
-    assert run["cpu"] <= cost.seconds, (run["cpu"], cost.seconds)
+    assert run["cpu"] <= cost.seconds * DRIFT, (run["cpu"], cost.seconds)
     assert cost.seconds / cost_bound.BAND <= run["seconds"], (run["seconds"], cost.seconds)
     assert run["seconds"] <= cost.seconds * stretch * DRIFT, (run["seconds"], cost.seconds,
                                                                stretch)
