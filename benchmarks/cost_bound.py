@@ -9,6 +9,7 @@ per case (``cost-bound.case``: the estimate, the median wall seconds, the median
 seconds, the largest peak RSS, their ratios to the estimate and whether each lies in
 ``[estimate / 3, estimate]``) and a summary (``cost-bound.summary``: the load before
 and after, the CPU). ``--markdown`` prints the table of docs/robustness.md instead.
+Each run is also printed on stderr as it ends (``cost-bound.run``, with the load).
 
 The child is waited for with :func:`os.wait4`, whose resource usage is the child's own:
 ``ru_maxrss`` (what GNU ``/usr/bin/time -v`` prints as "Maximum resident set size", in
@@ -202,6 +203,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             for name, (command, _) in todo.items():
                 runs[name].append(run_case(command, Path(tmp) / f"{k}-{len(runs[name])}-"
                                            f"{name.replace(':', '-').replace(' ', '')}"))
+                # each run as it ends, on stderr: a long session keeps what it measured
+                print(json.dumps({"bench": "cost-bound.run", "case": name, "round": k,
+                                  "load": os.getloadavg()[0], **runs[name][-1]}),
+                      file=sys.stderr, flush=True)
     rows = [row(name, cost, runs[name]) for name, (_, cost) in todo.items()]
     summary = {"bench": "cost-bound.summary", "load_before": list(load_before),
                "load_after": list(os.getloadavg()), "cpu": machine()["cpu_model"],
