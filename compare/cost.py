@@ -47,10 +47,11 @@ CALIBRATION = {"compiled": (35e-9, 0.5e-6), "general": (55e-9, 40e-6),
                "continuum_cell_step": 250e-9}
 #: What every ``hertzshock run`` holds and spends whatever its size: numpy, numba,
 #: scipy, the continuum's registry, matplotlib and xarray loaded, the kernels read from
-#: numba's cache, the report's pages and its fixed figures (337 to 366 MiB and 3.3 to
-#: 4.5 s for the smallest built-in scenes, measured; docs/robustness.md), with a margin;
-#: each further run in the same process (a sweep's point) adds ``run_seconds``.
-BASE = {"memory": 450 * 2**20, "seconds": 5.5, "figure_seconds": 0.7, "run_seconds": 0.15}
+#: numba's cache, the plan, the report's pages and files (335 to 341 MiB and 3.5 to 5 s
+#: of CPU for the smallest built-in scenes, measured; docs/robustness.md), with a
+#: margin; each figure adds ``figure_seconds``, each further run in the same process (a
+#: sweep's point) ``run_seconds``.
+BASE = {"memory": 450 * 2**20, "seconds": 7.5, "figure_seconds": 0.5, "run_seconds": 0.15}
 #: The names of the two parts of :attr:`Cost.parts` that a sweep's point does without (it
 #: writes no report) and that every run shares (:func:`total`).
 LIBRARIES, FIGURES = "the libraries a run loads", "the report's figures"
