@@ -162,19 +162,27 @@ def row(name: str, cost, runs: list[dict]) -> dict:
             "stderr": runs[-1]["stderr"][-300:]}
 
 
+def command_of(case: str) -> str:
+    """The command line of a case, as a user types it."""
+    if case.startswith("sweep:"):
+        return f"hertzshock sweep {case[6:]} --workers 1"
+    if case.startswith("reproduce"):
+        return f"hertzshock {case}"
+    return f"hertzshock run {case}"
+
+
 def markdown(rows: list[dict]) -> str:
-    """The table of docs/robustness.md."""
-    out = ["| command | estimate MiB | peak RSS MiB | ratio | estimate s | wall s | "
-           "CPU s | ratio | dominant part (memory; wall) |",
+    """The table of docs/robustness.md (each command with ``--out DIR``)."""
+    out = ["| command | memory estimate MiB | peak RSS MiB | RSS / estimate | wall estimate s "
+           "| wall s | wall / estimate | CPU s | dominant part: memory; wall |",
            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
-        command = ("hertzshock " + (f"run {r['case']}" if ":" not in r["case"] and
-                                    not r["case"].startswith("reproduce")
-                                    else r["case"].replace("sweep:", "sweep ")))
-        out.append(f"| `{command}` | {r['estimate_mib']:.0f} | {r['rss_mib']:.0f} | "
-                   f"{r['memory_ratio']:.2f} | {r['estimate_seconds']:.1f} | "
-                   f"{r['seconds']:.1f} | {r['cpu_seconds']:.1f} | {r['wall_ratio']:.2f} | "
-                   f"{r['memory_part']}; {r['wall_part']} |")
+        parts = (r["memory_part"] if r["memory_part"] == r["wall_part"]
+                 else f"{r['memory_part']}; {r['wall_part']}")
+        out.append(f"| `{command_of(r['case'])}` | {r['estimate_mib']:.0f} | "
+                   f"{r['rss_mib']:.0f} | {r['memory_ratio']:.2f} | "
+                   f"{r['estimate_seconds']:.1f} | {r['seconds']:.1f} | "
+                   f"{r['wall_ratio']:.2f} | {r['cpu_seconds']:.1f} | {parts} |")
     return "\n".join(out)
 
 
