@@ -174,15 +174,16 @@ def command_of(case: str) -> str:
 def markdown(rows: list[dict]) -> str:
     """The table of docs/robustness.md (each command with ``--out DIR``)."""
     out = ["| command | memory estimate MiB | peak RSS MiB | RSS / estimate | wall estimate s "
-           "| wall s | wall / estimate | CPU s | dominant part: memory; wall |",
-           "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+           "| wall s | wall / estimate | CPU s | CPU / estimate | dominant part: memory; "
+           "wall |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         parts = (r["memory_part"] if r["memory_part"] == r["wall_part"]
                  else f"{r['memory_part']}; {r['wall_part']}")
         out.append(f"| `{command_of(r['case'])}` | {r['estimate_mib']:.0f} | "
                    f"{r['rss_mib']:.0f} | {r['memory_ratio']:.2f} | "
                    f"{r['estimate_seconds']:.1f} | {r['seconds']:.1f} | "
-                   f"{r['wall_ratio']:.2f} | {r['cpu_seconds']:.1f} | {parts} |")
+                   f"{r['wall_ratio']:.2f} | {r['cpu_seconds']:.1f} | {r['cpu_ratio']:.2f} | "
+                   f"{parts} |")
     return "\n".join(out)
 
 
