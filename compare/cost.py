@@ -39,10 +39,10 @@ __all__ = ["BASE", "CALIBRATION", "DEFAULT_LIMITS", "FIGURE", "METHODS", "Budget
 EXACT_SITES = 100_000
 #: Seconds per (force evaluation x contact) and per force evaluation of the lattice:
 #: the compiled kernel (integer and half-integer p up to 16) and numpy's power (any
-#: other p), and per continuum cell and step of a method without its own entry in
-#: :data:`METHODS`. Measured with Verlet on 200-20000 beads (Intel Xeon @ 2.00GHz),
-#: checked against the built-in scenes on an AMD EPYC (docs/robustness.md): upper bounds
-#: there by a factor of 2 to 3.
+#: other p), measured with Verlet on 200-20000 beads (Intel Xeon @ 2.00GHz), upper
+#: bounds on the AMD EPYC of docs/robustness.md (``dsw``'s lattice: 8.3 s estimated,
+#: 1.5 s measured); and per continuum cell and step of a method without its own entry
+#: in :data:`METHODS` (the largest of theirs).
 CALIBRATION = {"compiled": (35e-9, 0.5e-6), "general": (55e-9, 40e-6),
                "continuum_cell_step": 250e-9}
 #: What every ``hertzshock run`` holds and spends whatever its size: numpy, numba,
@@ -60,9 +60,10 @@ LIBRARIES, FIGURES = "the libraries a run loads", "the report's figures"
 FIGURE = {"bytes": 128.0, "seconds": 2e-6}
 #: Continuum methods measured on the built-in scenes: seconds per cell and step (or per
 #: cell and output time for an exact method, whose cost is "samples"); right-hand sides
-#: are counted in the step. Steppers compiled per run (py-pde's: one per distinct step,
-#: off the clock but not off the wall) add ``compile`` seconds and ``compile_bytes``
-#: each.
+#: are counted in the step (``dsw``, CPU time: ``psystem_fv`` 92 ns, ``longwave_pypde``
+#: about 150 ns). Steppers compiled per run (py-pde's: one per distinct step, off the
+#: solver's clock but not off the wall) add ``compile`` seconds and ``compile_bytes``
+#: each (measured: about 5 s and 18 to 31 MiB).
 METHODS = {
     "characteristics": {"cell_step": 20e-6},
     "lax_oleinik": {"cell_step": 20e-6},
