@@ -332,8 +332,9 @@ def _continuum_parts(pl, contacts: int, record_rows: float) -> tuple[dict, float
         per_site = opts.get("cells_per_site") or cls.default_cells_per_site
         n = float(per_site * contacts)
         cells += n
-        # strain, velocity and the aligned copy per stored time, and the grid's arrays
-        fields = phases * 3.0 * n * len(times) * _BYTES + 8.0 * n * _BYTES
+        # strain, velocity and the aligned copy per stored time, and the grid's arrays,
+        # of phase 0 (the other phases' states and fields: compare.plan's phases check)
+        fields = 3.0 * n * len(times) * _BYTES + 8.0 * n * _BYTES
         if onset:  # solved at every record time (an exact method at every 8th first)
             fields += (1.0 if not cls.exact else 0.25) * 2.0 * n * record_rows * _BYTES
         field_bytes += fields
