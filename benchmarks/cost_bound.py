@@ -114,7 +114,7 @@ def measure(argv: list[str], cwd: Path, timeout: float = 3600.0) -> dict:
     (MiB), from :func:`os.wait4` (the child's own usage, not this process's)."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])])}
-    with open(cwd / "stderr", "wb") as err:
+    with tempfile.TemporaryFile() as err:  # a file, not a pipe: a child never blocks on it
         start = time.perf_counter()
         child = subprocess.Popen(argv, cwd=cwd, env=env, stdin=subprocess.DEVNULL,
                                  stdout=subprocess.DEVNULL, stderr=err)
@@ -129,10 +129,12 @@ def measure(argv: list[str], cwd: Path, timeout: float = 3600.0) -> dict:
                 break
             time.sleep(0.02)
         wall = time.perf_counter() - start
+        err.seek(0)
+        text = err.read().decode(errors="replace").strip()
     child.returncode = os.waitstatus_to_exitcode(status)  # reaped here, not by Popen
     return {"exit": child.returncode, "seconds": wall,
             "cpu": usage.ru_utime + usage.ru_stime, "rss_mib": usage.ru_maxrss / 1024,
-            "stderr": (cwd / "stderr").read_text(errors="replace").strip()}
+            "stderr": text}
 
 
 def run_case(args: list[str], folder: Path, timeout: float = 3600.0) -> dict:

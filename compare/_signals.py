@@ -126,7 +126,7 @@ def _exit_now(signum, frame):
 def is_entry(module_name: str, depth: int = 1) -> bool:
     """Whether the module ``module_name`` being imported is this program's entry point:
     run as ``python -m`` (``"__main__"``), or imported by the main program's own code
-    (``__name__ == "__main__"``) when that is the ``hertzshock`` console script.  Not in
+    (the module run as the main one) when that is the ``hertzshock`` console script.  Not in
     a worker process of multiprocessing, which runs the parent's program again under
     the name ``"__mp_main__"`` (and with the parent's ``sys.argv``); not for a test or a
     library importing it.  ``depth``: the frames between this call and the module's

@@ -220,7 +220,8 @@ def _complete_summaries(out: Path) -> int:
     rows = (out / "summary.csv").read_text().splitlines()[1:]
     assert manifest["stored"] == len(keys) == sum(",ok," in r or ",error," in r for r in rows)
     assert manifest["interrupted"] is True
-    assert not [p for p in out.rglob(".*")], "temporary files left behind"
+    assert not [p for p in out.rglob(".*") if p.name != ".hertzshock.json"], (
+        "temporary files left behind")
     return manifest["stored"]
 
 
