@@ -29,13 +29,14 @@ FIELDS = ("case", "family", "method", "model", "resolution_kind", "resolution", 
           "model_discrepancy", "seconds", "steps", "status")
 
 
-def records_csv(result: StudyResult, path) -> Path:
-    """Write the records, one row each, to ``path`` (atomically)."""
+def records_csv(result, path, fields=FIELDS) -> Path:
+    """Write the records of a study, one row each with ``fields``, to ``path``
+    (atomically)."""
     with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=FIELDS, extrasaction="ignore")
+        w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
         for r in result.records:
-            w.writerow({k: r.get(k) for k in FIELDS})
+            w.writerow({k: r.get(k) for k in fields})
     return Path(path)
 
 
@@ -307,14 +308,6 @@ def write_continuum_limit(result, out, meta: dict | None = None) -> list[Path]:
     from ._io import plain
     from .figures.study import continuum_limit_figure
 
-    def csv_file(path):
-        with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=LIMIT_FIELDS, extrasaction="ignore")
-            w.writeheader()
-            for r in result.records:
-                w.writerow({k: r.get(k) for k in LIMIT_FIELDS})
-        return Path(path)
-
     fig = continuum_limit_figure(result)
     orders = {when: {comp: {f"{off:+g}": offs[off] for off in offs}
                      for comp, offs in comps.items()}
@@ -329,6 +322,6 @@ def write_continuum_limit(result, out, meta: dict | None = None) -> list[Path]:
                       indent=2, default=str, allow_nan=False)
     return write_folder(out, {
         "continuum_limit.md": continuum_limit_markdown(result),
-        "continuum_limit.csv": csv_file,
+        "continuum_limit.csv": lambda path: records_csv(result, path, LIMIT_FIELDS),
         "continuum_limit.png": lambda path: _save(fig, path),
         "study.json": text}, kind="converge")
