@@ -201,9 +201,12 @@ MANIFEST = ".hertzshock.json"
 #: are then kept) or another command's output (then replaced). Set by ``--force``.
 FORCE: contextvars.ContextVar[bool] = contextvars.ContextVar("force", default=False)
 
-#: Hidden entries other writers of this program make while they run (a lock, a staging
-#: folder, a temporary file): not the user's, never a reason to refuse, never deleted.
-_TRANSIENT = re.compile(r"\..+\.(lock|staging-\d+-[A-Za-z0-9_]+)|\..+\.tmp[A-Za-z0-9_]*")
+#: Hidden entries other writers of this program make beside their folders while they run
+#: (a lock file, a staging folder): never a reason to refuse. A file of such a name is
+#: carried over like any file of others (it may be a user's, and a live lock's inode
+#: must stay); a staging folder is another writer's, left to it.
+_TRANSIENT = re.compile(r"\..+\.lock")
+_STAGING = re.compile(r"\..+\.staging-\d+-[A-Za-z0-9_]+")
 
 
 class FolderNotOurs(ValueError):
@@ -222,7 +225,7 @@ class Holdings:
     foreign : tuple of str
         Every other entry (files, links, empty folders; a listed file changed since is
         foreign too: somebody edited it), relative paths, sorted; ``keep`` trees and
-        other writers' transient entries excluded.
+        other writers' staging folders excluded.
     kind : str or None
         The kind of output the manifest records (``"run"``, ``"sweep"``, ...), None
         without a manifest.
@@ -241,6 +244,14 @@ class Holdings:
     @property
     def empty(self) -> bool:
         return not self.ours and not self.foreign and self.kind is None
+
+    @property
+    def in_the_way(self) -> tuple:
+        """The entries of others that refuse a write without ``--force``: the foreign
+        ones but another writer's lock file beside its folder (carried over all the
+        same)."""
+        return tuple(rel for rel in self.foreign
+                     if "/" in rel or not _TRANSIENT.fullmatch(rel))
 
 
 def _read_manifest(out: Path) -> dict:
@@ -262,14 +273,15 @@ def _read_manifest(out: Path) -> dict:
 
 def _leaves(out: Path, skip: set[str]):
     """Relative paths of every leaf under ``out``: files, symlinks, special files and
-    empty folders; top-level entries in ``skip`` and hidden transient ones left out."""
+    empty folders; top-level entries in ``skip`` and other writers' staging folders
+    left out."""
     for folder, dirs, names in os.walk(out):
         here = Path(folder)
         rel = here.relative_to(out)
         top = rel == Path(".")
         if top:
-            dirs[:] = [d for d in dirs if d not in skip and not _TRANSIENT.fullmatch(d)]
-            names = [n for n in names if n not in skip and not _TRANSIENT.fullmatch(n)]
+            dirs[:] = [d for d in dirs if d not in skip and not _STAGING.fullmatch(d)]
+            names = [n for n in names if n not in skip and not _STAGING.fullmatch(n)]
         for d in list(dirs):
             if (here / d).is_symlink():  # os.walk does not follow it: a leaf
                 dirs.remove(d)
@@ -346,11 +358,12 @@ def check_folder(out: str | os.PathLike, kind: str, keep: Sequence[str] = (),
     held = holdings(out, keep)
     if force:
         return held
-    if held.foreign:
+    if held.in_the_way:
+        way = held.in_the_way
         raise FolderNotOurs(
-            f"`out` = {str(out)!r} holds {len(held.foreign)} entr"
-            f"{'y' if len(held.foreign) == 1 else 'ies'} hertzshock did not write "
-            f"({_names(held.foreign)}); they would be in the way; allowed: an empty folder, "
+            f"`out` = {str(out)!r} holds {len(way)} entr"
+            f"{'y' if len(way) == 1 else 'ies'} hertzshock did not write "
+            f"({_names(way)}); they would be in the way; allowed: an empty folder, "
             "an earlier output of the same command, or --force (keeps them, replaces the "
             "rest)")
     if held.kind is not None and held.kind != kind and held.ours:
@@ -528,7 +541,8 @@ def write_folder(out: str | os.PathLike,
             else:
                 _link(src, dst)
                 linked.add(st.st_ino)
-            (moved if in_way else kept).append(rel)
+            if rel in held.in_the_way or in_way:
+                (moved if in_way else kept).append(rel)
         manifest = {"program": "hertzshock", "kind": kind, "command": _command(),
                     "written": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
                     "keep": list(keep), "files": stamps}

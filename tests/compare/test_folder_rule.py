@@ -421,3 +421,11 @@ def test_a_hidden_file_inside_a_carried_tree_is_kept_but_not_a_temporary_one(tmp
     (out / "records" / ".r.json.abcd1234.json").write_text("half")  # a killed write's
     _io.write_folder(out, NEW, keep=("records",), kind="sweep")
     assert sorted(p.name for p in (out / "records").iterdir()) == [".my-notes", "r.json"]
+
+
+def test_a_file_named_like_another_writers_lock_is_carried_over_not_deleted(tmp_path):
+    out = tmp_path / "out"
+    _io.write_folder(out, NEW, kind="run")
+    (out / ".project.lock").write_text("the user's, or a live writer's lock")
+    _io.write_folder(out, NEW, kind="run")  # no refusal: a lock beside a folder inside
+    assert (out / ".project.lock").read_text() == "the user's, or a live writer's lock"
