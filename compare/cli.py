@@ -669,8 +669,7 @@ def _sweep(args) -> int:
         "scheduler_timeout": args.scheduler_timeout}
     replaced = (Path(args.out) / "sweep.json").is_file()  # summaries written before
     try:
-        with _locked(args):
-            _check(_out(args.out), "sweep", keep=("records",))  # before any record
+        with _locked(args):  # run_sweep checks the folder before any record
             result = run_sweep(sweep, _out(args.out), workers=args.workers,
                                scheduler=args.scheduler, retry_failed=args.retry_failed,
                                progress=_progress(args), **timeout)

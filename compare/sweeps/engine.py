@@ -285,16 +285,16 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
     out = Path(out)
     from .._io import check_folder
 
-    check_folder(out, "sweep", keep=("records",))  # before any record is written
-    store = RecordStore(out)
-    store.check()
-    if executor is None:
-        executor = make_executor(workers, scheduler, timeout=scheduler_timeout)
     unique, records, todo, corrupt = {}, {}, [], []
     computed = reused = 0
     interrupted = bar = jobs = None
     try:  # from here on a stop (Ctrl-C, SIGTERM, SIGHUP) still writes the summaries
         with held():  # a stop waits for the records to be read: the summaries count all
+            check_folder(out, "sweep", keep=("records",))  # before any record is written
+            store = RecordStore(out)
+            store.check()
+            if executor is None:
+                executor = make_executor(workers, scheduler, timeout=scheduler_timeout)
             for pt in sweep.points():
                 unique.setdefault(pt.key, pt)
             records, todo, corrupt = _read_stored(store, unique, retry_failed)
