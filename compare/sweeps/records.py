@@ -127,26 +127,19 @@ class RecordStore:
         """Make way for a new record of ``key`` after it was found unusable; where the
         entry went, if it was moved (None otherwise).
 
-        A regular file stays until the new record replaces it (one atomic rename); a
-        symbolic link, a named pipe, a device or a socket is removed (none holds data of
-        its own: a link's target is untouched); a folder is moved aside, whole, to
-        ``<key>.json.aside`` (``.aside-2``, ... if taken) beside it: nothing in it is
-        deleted."""
+        A regular file stays until the new record replaces it (one atomic rename);
+        anything else (a folder, a symbolic link, a named pipe, a device, a socket) is
+        moved aside, whole, to ``<key>.json.aside`` (``.aside-2``, ... if taken) beside
+        it: nothing in the output folder is deleted that hertzshock did not write (a
+        link's target is untouched, a folder keeps its files)."""
         path = self.path(key)
         try:
             mode = os.lstat(path).st_mode
         except FileNotFoundError:
             return None
-        kind = file_kind(mode)
-        if kind == "a regular file":
+        if file_kind(mode) == "a regular file":
             return None
-        if kind == "a folder":
-            return str(self._aside(path))
-        try:
-            os.unlink(path)
-        except FileNotFoundError:
-            pass
-        return None
+        return str(self._aside(path))
 
     @staticmethod
     def _aside(path: Path) -> Path:

@@ -191,3 +191,13 @@ def test_an_oversize_record_is_stored_as_the_points_error(tmp_path, monkeypatch)
     assert why is None and rec["status"] == "error" and path.stat().st_size <= 1000
     assert rec["error"]["type"] == "RecordTooLarge" and "allowed: at most 1000" in (
         rec["error"]["message"])
+
+
+def test_a_symlink_or_pipe_in_a_records_place_is_moved_aside_not_deleted(fresh):
+    tmp, out, key, texts = fresh
+    path = out / "records" / f"{key}.json"
+    path.unlink()
+    path.symlink_to(tmp / "elsewhere.json")
+    _recomputed(tmp, out, key, texts)
+    aside = out / "records" / f"{key}.json.aside"
+    assert aside.is_symlink() and os.readlink(aside) == str(tmp / "elsewhere.json")
