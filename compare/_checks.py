@@ -78,11 +78,13 @@ def parse_size(value, name: str = "max_memory") -> int:
 
 class FileKindError(ValueError):
     """A file that is not what may be read: ``kind`` says what it is (``"a folder"``,
-    ``"a named pipe"``, ``"a symbolic link"``, ``"too large"``, ...)."""
+    ``"a named pipe"``, ``"a symbolic link"``, ``"too large"``, ...); ``size`` its size
+    in bytes when it is too large (None when it grew while read)."""
 
-    def __init__(self, message: str, kind: str):
+    def __init__(self, message: str, kind: str, size: int | None = None):
         super().__init__(message)
         self.kind = kind
+        self.size = size
 
 
 def file_kind(mode: int) -> str:
@@ -122,9 +124,9 @@ def read_regular(path, limit: int, *, what: str = "file", follow_symlinks: bool 
     import os
     import stat
 
-    def refuse(kind: str, detail: str = ""):
+    def refuse(kind: str, detail: str = "", size: int | None = None):
         raise FileKindError(f"{path}: the {what} is {kind}{detail}; allowed: a regular file "
-                            f"of at most {limit} bytes", kind)
+                            f"of at most {limit} bytes", kind, size)
 
     flags = os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0)
     if not follow_symlinks:
@@ -143,7 +145,7 @@ def read_regular(path, limit: int, *, what: str = "file", follow_symlinks: bool 
         if not stat.S_ISREG(info.st_mode):
             refuse(file_kind(info.st_mode))
         if info.st_size > limit:
-            refuse("too large", f" ({info.st_size} bytes)")
+            refuse("too large", f" ({info.st_size} bytes)", info.st_size)
         chunks, size = [], 0
         while size <= limit:
             chunk = os.read(fd, limit + 1 - size)

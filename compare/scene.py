@@ -12,9 +12,7 @@ time written ``"0.5 Ts"``.  Lengths in ``[initial]`` are continuum lengths ``X =
 from __future__ import annotations
 
 import math
-import os
 import re
-import stat
 import tomllib
 from dataclasses import asdict, dataclass, field
 from importlib import resources
@@ -36,36 +34,27 @@ class SceneError(ValueError):
     """A scene file that cannot be used; the message names file, key, value, allowed."""
 
 
-_KINDS = {stat.S_IFDIR: "a folder", stat.S_IFIFO: "a named pipe", stat.S_IFCHR:
-          "a character device", stat.S_IFBLK: "a block device", stat.S_IFSOCK: "a socket"}
-
-
 def read_input(path, what: str = "scene", hint: str = "") -> str:
     """The text of a scene or sweep file: a regular file (no device, pipe or folder) of
     at most :data:`MAX_FILE_BYTES`, UTF-8; anything else is a :class:`SceneError`
-    naming the file.  Opened without blocking, so a named pipe is refused, not waited on."""
+    naming the file.  Opened without blocking, so a named pipe is refused, not waited on
+    (:func:`compare._checks.read_regular`, the reader of every input)."""
+    from ._checks import FileKindError, read_regular
+
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+        data = read_regular(path, MAX_FILE_BYTES, what=f"{what} file")
+    except FileKindError as exc:
+        if exc.kind != "too large":
+            raise SceneError(f"{path}: the {what} file is {exc.kind}; allowed: a regular "
+                             "TOML file") from None
+        if exc.size is None:  # grew while read
+            raise SceneError(f"{path}: the {what} file has more than {MAX_FILE_BYTES} "
+                             "bytes; allowed: at most 1 MiB") from None
+        raise SceneError(f"{path}: the {what} file has {exc.size} bytes; allowed: at most "
+                         f"{MAX_FILE_BYTES} bytes (1 MiB)") from None
     except OSError as exc:
         raise SceneError(f"{path}: cannot read the {what} file ({exc.strerror}){hint}"
                          ) from None
-    try:
-        info = os.fstat(fd)
-        if not stat.S_ISREG(info.st_mode):
-            kind = _KINDS.get(stat.S_IFMT(info.st_mode), "not a regular file")
-            raise SceneError(f"{path}: the {what} file is {kind}; allowed: a regular TOML "
-                             "file")
-        if info.st_size > MAX_FILE_BYTES:
-            raise SceneError(f"{path}: the {what} file has {info.st_size} bytes; allowed: "
-                             f"at most {MAX_FILE_BYTES} bytes (1 MiB)")
-        data = os.read(fd, MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise SceneError(f"{path}: cannot read the {what} file ({exc.strerror})") from None
-    finally:
-        os.close(fd)
-    if len(data) > MAX_FILE_BYTES:  # grew while read
-        raise SceneError(f"{path}: the {what} file has more than {MAX_FILE_BYTES} bytes; "
-                         "allowed: at most 1 MiB")
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
