@@ -374,14 +374,15 @@ def check_folder(out: str | os.PathLike, kind: str, keep: Sequence[str] = (),
     return held
 
 
-def _rescue(old: Path, out: Path, linked: set | None, keep: Sequence[str] = ()) -> list[str]:
+def _rescue(old: Path, out: Path, linked: set | None, keep: Sequence[str] = (),
+            kept: str | None = None) -> list[str]:
     """Move into ``out`` every entry of ``old`` (a folder just swapped out, or a dead
     writer's staging folder) that this program did not write and that ``out`` does not
     already hold: files that arrived after they were carried over. ``linked``: the
     inodes already carried over (None: any file with another link counts as carried);
     ``keep``: trees carried over whole.
-    Where the name is taken in ``out`` it goes into the kept folder. The relative paths
-    moved."""
+    Where the name is taken in ``out`` it goes into the kept folder ``kept`` (default: a
+    new :func:`_kept_name`). The relative paths moved."""
     moved = []
     if not _read_manifest(old) and linked is None:
         return moved  # a new folder never swapped in: only this program's files
@@ -397,7 +398,8 @@ def _rescue(old: Path, out: Path, linked: set | None, keep: Sequence[str] = ()) 
             continue
         dst = out / rel
         if dst.exists() or dst.is_symlink() or _blocked(out, rel):
-            dst = _kept_folder(out) / rel
+            kept = kept or _kept_name()
+            dst = out / kept / rel
         try:
             dst.parent.mkdir(parents=True, exist_ok=True)
             os.rename(src, dst)
@@ -417,19 +419,12 @@ def _blocked(out: Path, rel: str) -> bool:
     return False
 
 
-_KEPT: contextvars.ContextVar[str | None] = contextvars.ContextVar("kept", default=None)
-
-
-def _kept_folder(root: Path) -> Path:
-    """Where files in the way of new ones go: ``root/hertzshock-kept-<UTC time>`` (one
-    name for the whole write, inside the staging folder or the output alike)."""
+def _kept_name() -> str:
+    """The folder files in the way of new ones go into: ``hertzshock-kept-<UTC time>``
+    (one name for a whole write, inside the staging folder and the output alike)."""
     import time
 
-    name = _KEPT.get()
-    if name is None:
-        name = time.strftime("hertzshock-kept-%Y%m%d-%H%M%S", time.gmtime())
-        _KEPT.set(name)
-    return root / name
+    return time.strftime("hertzshock-kept-%Y%m%d-%H%M%S", time.gmtime())
 
 
 def check_file(path: str | os.PathLike, ours: Callable[[bytes], bool],
@@ -503,7 +498,7 @@ def write_folder(out: str | os.PathLike,
     order = sorted(files, key=lambda r: last.index(r) if r in last else -1)
     stage = Path(tempfile.mkdtemp(prefix=f"{_staging_prefix(out)}{os.getpid()}-",
                                   dir=out.parent))
-    token = _KEPT.set(None)
+    aside = _kept_name()
     linked: set[int] = set()
     kept, moved = [], []
     try:
@@ -533,7 +528,7 @@ def write_folder(out: str | os.PathLike,
             except FileNotFoundError:
                 continue
             in_way = rel in stamps or (stage / rel).exists() or _blocked(stage, rel)
-            dst = (_kept_folder(stage) if in_way else stage) / rel
+            dst = (stage / aside if in_way else stage) / rel
             if stat.S_ISDIR(st.st_mode):  # an empty folder
                 if (stage / rel).is_dir():
                     continue  # the new output has a folder of that name: nothing to keep
@@ -551,14 +546,11 @@ def write_folder(out: str | os.PathLike,
         _swap(stage, out)
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
-        _KEPT.reset(token)
         raise
     try:  # the previous folder, now at the staging name: what arrived late goes over
-        late = _rescue(stage, out, linked, keep) if stage.exists() else []
+        late = _rescue(stage, out, linked, keep, aside) if stage.exists() else []
     finally:
         shutil.rmtree(stage, ignore_errors=True)
-    aside = _KEPT.get()
-    _KEPT.reset(token)
     if kept:
         log.warning("kept %d entr%s in %s that hertzshock did not write: %s", len(kept),
                     "y" if len(kept) == 1 else "ies", out, _names(kept))

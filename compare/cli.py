@@ -199,8 +199,9 @@ def _locked(args):
 def _check(out: Path, kind: str, keep=()) -> None:
     """Refuse, before any work, an ``--out`` this command may not replace: files
     hertzshock did not write, another command's output (:func:`compare._io.check_folder`;
-    ``--force`` keeps the files and replaces the output). The writer checks again when
-    it writes."""
+    ``--force`` keeps the files and replaces the output), for the commands whose library
+    call does not check first (``run``, the studies; ``reproduce``, ``sweep``, ``atlas``
+    and ``demo`` check at their start). The writer checks again when it writes."""
     from ._io import check_folder
 
     check_folder(out, kind, keep)
@@ -464,7 +465,6 @@ def _plot(args) -> int:
 def _reproduce(args) -> int:
     from .reproduce import reproduce
 
-    _check(_out(args.out), "reproduce", keep=("sweeps",))  # before the lock file is made
     with _locked(args):
         paths = reproduce(_out(args.out), quick=args.quick, progress=_progress(args),
                           workers=args.workers)
@@ -494,8 +494,7 @@ def _add_atlas(sub) -> None:
 def _atlas(args) -> int:
     from .atlas import write_atlas
 
-    with _locked(args):
-        _check(_out(args.out), "atlas")
+    with _locked(args):  # write_atlas checks the folder before it runs
         paths = write_atlas(_out(args.out), quick=args.quick, workers=args.workers,
                             continuum=args.continuum)
     _emit(args, [str(p) for p in paths], f"wrote {len(paths)} files to {args.out}")
@@ -773,7 +772,6 @@ def _demo(args) -> int:
     from .demo import run as demo
 
     with _locked(args):
-        _check(_out(args.out), "demo")
         paths = demo(_out(args.out))
     _emit(args, [str(p) for p in paths], "\n".join(f"wrote {p}" for p in paths))
     return 0
