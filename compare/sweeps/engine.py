@@ -307,7 +307,8 @@ def run_sweep(sweep: Sweep | str, out, *, workers: int | None = None,
 
         bar = tqdm(total=len(unique), initial=reused, unit="point", desc=sweep.name,
                    disable=not progress, file=sys.stderr, dynamic_ncols=True)
-        todo.sort(key=_cost, reverse=True)  # longest first: the last points end together
+        with held():  # the estimates import and may compile: a stop there is not lost
+            todo.sort(key=_cost, reverse=True)  # longest first: the last points end together
         jobs = executor.run([Task(pt.key, pt.scene.to_toml(), pt.scene.name) for pt in todo])
         for key, payload in jobs:
             rec = _record(unique[key], payload)
